@@ -39,7 +39,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.airbearing.fly import fly_case, load_case  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case  # noqa: E402
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
 TFC3 = ROOT / "config" / "cml_cases" / "tfc3"

@@ -27,9 +27,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.airbearing.attitude import build_setup  # noqa: E402
-from hdd_sim_ros.core.airbearing.fly import fly_case, load_case  # noqa: E402
-from hdd_sim_ros.core.airbearing.grid import make_grid  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.attitude import build_setup  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case  # noqa: E402
+from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid  # noqa: E402
 
 CASES = {"femto": dict(slider=ROOT / "config" / "sliders" / "femto_multidepth.yaml"),
          "tfc3": dict(cml_dir=ROOT / "config" / "cml_cases" / "tfc3")}

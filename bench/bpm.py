@@ -16,8 +16,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.airbearing.bpm import BitPattern, effective_gap  # noqa: E402
-from hdd_sim_ros.core.airbearing.fly import fly_case, load_case  # noqa: E402
+from hdd_sim_ros.core.airbearing.bpm.homogenization import BitPattern, effective_gap  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case  # noqa: E402
 
 
 def main():

@@ -19,10 +19,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.airbearing import transient  # noqa: E402
-from hdd_sim_ros.core.airbearing.fly import load_case  # noqa: E402
-from hdd_sim_ros.core.airbearing.modal_id import identify_modes  # noqa: E402
-from hdd_sim_ros.core.airbearing.slider_dynamics import SliderDynamics  # noqa: E402
+from hdd_sim_ros.core.airbearing.reynolds import transient  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.fly import load_case  # noqa: E402
+from hdd_sim_ros.core.airbearing.dynamics.modal_id import identify_modes  # noqa: E402
+from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics  # noqa: E402
 
 
 def main():

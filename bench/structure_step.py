@@ -39,8 +39,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.block_factor import LUFactor  # noqa: E402
-from hdd_sim_ros.core.newmark import NewmarkParams, NewmarkSolver, State  # noqa: E402
+from hdd_sim_ros.core.integrate.block_factor import LUFactor  # noqa: E402
+from hdd_sim_ros.core.integrate.newmark import NewmarkParams, NewmarkSolver, State  # noqa: E402
 from hdd_sim_ros.core.structure.drive import apply_overrides, build_drive, load_drive_config  # noqa: E402
 from hdd_sim_ros.core.structure.modes import drive_modes  # noqa: E402
 

@@ -38,7 +38,7 @@ def main():
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from hdd_sim_ros.core.airbearing.fly import fly_case, load_case
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
 
     design = ROOT / "config/sliders/femto_multidepth.yaml"
     if any(not (1 - math.pi / 4 <= r < 1) for r in args.recess):

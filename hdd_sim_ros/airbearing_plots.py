@@ -62,7 +62,7 @@ def write_steady_plots(result, ambient_pa: float, out_dir) -> list[Path]:
 def write_tap_plots(result, out_dir) -> list[Path]:
     """Write ``tap_response.png`` (fh, pitch, roll and minimum gap against time, the tap
     shaded) and ``tap_spectrum.png`` (amplitude spectra of the free response, the
-    identified modes marked) for a :class:`~hdd_sim_ros.core.airbearing.tap_test.TapResult`."""
+    identified modes marked) for a :class:`~hdd_sim_ros.core.airbearing.dynamics.tap_test.TapResult`."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t_us = result.t_s / S_PER_US
@@ -115,7 +115,7 @@ def write_tap_plots(result, out_dir) -> list[Path]:
 
 def write_opshock_plot(result, shock, out_dir) -> Path:
     """``clearance.png``: the minimum clearance (nm) and the shock (G) against time (ms) of an
-    :class:`~hdd_sim_ros.core.airbearing.op_shock.OpShockResult`."""
+    :class:`~hdd_sim_ros.core.coupled.op_shock.OpShockResult`."""
     from hdd_sim_ros.units import S_PER_MS, m_s2_to_g
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

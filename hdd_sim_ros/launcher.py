@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from hdd_sim_ros import scenario as scn
-from hdd_sim_ros.components import COMPONENTS, output_types
+from hdd_sim_ros.participants import PARTICIPANTS, output_types
 from hdd_sim_ros.lockstep.clock import ClockResult, LockstepClock, clock_config
 
 RECORDER = "bag_recorder"
@@ -29,11 +29,11 @@ def check(scenario):
     (models loaded) once here and reused by the single layout.
     """
     cfg, _ = clock_config(scn.section(scenario, CLOCK))
-    unknown = [n for n in cfg.participants if n not in COMPONENTS]
+    unknown = [n for n in cfg.participants if n not in PARTICIPANTS]
     if unknown:
         raise scn.ScenarioError(f"lockstep_clock.participants: unknown node {unknown[0]!r}; "
-                                f"valid: {', '.join(COMPONENTS)}")
-    components = {name: COMPONENTS[name](scn.section(scenario, name)) for name in cfg.participants}
+                                f"valid: {', '.join(PARTICIPANTS)}")
+    components = {name: PARTICIPANTS[name](scn.section(scenario, name)) for name in cfg.participants}
     from hdd_sim_ros.recorder import SCHEMA
     SCHEMA.parse(scn.section(scenario, RECORDER))
     return cfg, components

@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.attitude import build_setup, solve_attitude
-from hdd_sim_ros.core.airbearing.fly import fly_case, load_case
-from hdd_sim_ros.core.airbearing.grid import graded_coords, make_grid
+from hdd_sim_ros.core.airbearing.steady.attitude import build_setup, solve_attitude
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
+from hdd_sim_ros.core.airbearing.reynolds.grid import graded_coords, make_grid
 from test_attitude import COND, GEO
 
 
@@ -85,7 +85,7 @@ def test_adaptive_graded_family_converges_monotonically_with_positive_order():
 
 @pytest.mark.parametrize("wide_y", [False, True])
 def test_tvd_jacobian_and_attitude_derivatives_match_differences(wide_y, monkeypatch):
-    import hdd_sim_ros.core.airbearing.reynolds as R
+    import hdd_sim_ros.core.airbearing.reynolds.equation as R
     monkeypatch.setattr(R, "WIDE_Y_RATIO", 0.0 if wide_y else 1e9)
     case = load_case(slider=FEMTO)
     g = make_grid(case.geometry, 33, 29)

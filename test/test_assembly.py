@@ -11,8 +11,8 @@ import pytest
 import scipy.linalg
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.newmark import NewmarkParams, NewmarkSolver
-from hdd_sim_ros.core.structural_model import modal_frequencies_hz
+from hdd_sim_ros.core.integrate.newmark import NewmarkParams, NewmarkSolver
+from hdd_sim_ros.core.structure.structural_model import modal_frequencies_hz
 from hdd_sim_ros.core.structure.assembly import assemble
 from hdd_sim_ros.core.structure.bearings import BearingParams, fdb_coupling
 from hdd_sim_ros.core.structure.component import Component

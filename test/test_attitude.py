@@ -1,4 +1,4 @@
-"""Steady flying attitude (hdd_sim_ros.core.airbearing.attitude).
+"""Steady flying attitude (hdd_sim_ros.core.airbearing.steady.attitude).
 
 Properties proven: symmetry (a symmetric slider under a uniform velocity flies with zero
 roll), the force and moment balance of reference Fig. 7.3 to the requested tolerance, the
@@ -8,9 +8,9 @@ reporting of bad input and of non-convergence.
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.attitude import solve_attitude
-from hdd_sim_ros.core.airbearing.conditions import OperatingConditions
-from hdd_sim_ros.core.airbearing.disk_velocity import disk_velocity, uniform_velocity
+from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
+from hdd_sim_ros.core.airbearing.design.conditions import OperatingConditions
+from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity, uniform_velocity
 
 
 class TwoRailTaperFlat:
@@ -83,9 +83,9 @@ def test_stiffness_matches_resolved_finite_difference(flown_uniform):
     """d(force)/d(fh) from the sensitivity Jacobian agrees with a central difference of
     two re-solved Reynolds problems at fh +- 0.5 % within 2 %; the air bearing is stiff
     (dF/dfh < 0)."""
-    from hdd_sim_ros.core.airbearing.attitude import build_setup
-    from hdd_sim_ros.core.airbearing.grid import make_grid
-    from hdd_sim_ros.core.airbearing.reynolds import face_coefficients, solve_reynolds
+    from hdd_sim_ros.core.airbearing.steady.attitude import build_setup
+    from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid
+    from hdd_sim_ros.core.airbearing.reynolds.equation import face_coefficients, solve_reynolds
 
     r = flown_uniform
     g = make_grid(GEO, 33, 33)
@@ -176,8 +176,8 @@ def test_newton_krylov_steps_reach_the_same_attitude_as_fresh_lu_steps(monkeypat
     update) -> FH within 1e-6 relative, stiffness within 1e-4 relative."""
     from pathlib import Path
 
-    from hdd_sim_ros.core.airbearing import coupled_newton
-    from hdd_sim_ros.core.airbearing.fly import fly_case, load_case
+    from hdd_sim_ros.core.airbearing.steady import coupled_newton
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
 
     case = load_case(slider=Path(__file__).resolve().parents[1] / "config" / "sliders"
                      / "femto_multidepth.yaml")

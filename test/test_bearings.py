@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.structural_model import modal_frequencies_hz
+from hdd_sim_ros.core.structure.structural_model import modal_frequencies_hz
 from hdd_sim_ros.core.structure.assembly import assemble
 from hdd_sim_ros.core.structure.bearings import BearingParams, bearing_coupling, rotation_z
 from hdd_sim_ros.core.structure.component import Component

@@ -1,4 +1,4 @@
-"""The exact solvers of A0 + P B(t) P^T (hdd_sim_ros.core.block_factor) and their use in NewmarkSolver.
+"""The exact solvers of A0 + P B(t) P^T (hdd_sim_ros.core.integrate.block_factor) and their use in NewmarkSolver.
 
 Every expected value is a dense "gold" computation: the full matrix A(t) assembled and
 solved with numpy (dissertation eqs. 2.54-2.55), or the other varying method.
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from hdd_sim_ros.core import newmark
-from hdd_sim_ros.core.block_factor import VARYING_METHODS, LUFactor, auto_varying_method
-from hdd_sim_ros.core.newmark import NewmarkParams, NewmarkSolver, TimeVaryingBlock
+from hdd_sim_ros.core.integrate import newmark
+from hdd_sim_ros.core.integrate.block_factor import VARYING_METHODS, LUFactor, auto_varying_method
+from hdd_sim_ros.core.integrate.newmark import NewmarkParams, NewmarkSolver, TimeVaryingBlock
 from hdd_sim_ros.units import ns_to_s
 
 

@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.bpm import (MIXING_RATIO_TABLE, BitPattern, averaged_gap, cell_coefficients,
+from hdd_sim_ros.core.airbearing.bpm.homogenization import (MIXING_RATIO_TABLE, BitPattern, averaged_gap, cell_coefficients,
                                              homogenized_gap, mixing_ratio)
 
 H1, H2 = 1.0, 2.0
@@ -106,8 +106,8 @@ def test_bad_patterns_are_named():
 # -- flying over a patterned disk ---------------------------------------------------------
 
 from conftest import ROOT  # noqa: E402
-from hdd_sim_ros.core.airbearing.attitude import solve_attitude  # noqa: E402
-from hdd_sim_ros.core.airbearing.fly import load_case  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.fly import load_case  # noqa: E402
 
 FEMTO = ROOT / "config/sliders/femto_multidepth.yaml"
 
@@ -148,7 +148,7 @@ def test_a_vanishing_pattern_is_a_mean_gap_shift():
 
 
 def test_pattern_yaml_is_checked_and_round_trips():
-    from hdd_sim_ros.core.airbearing.slider_file import case_to_dict
+    from hdd_sim_ros.core.airbearing.design.slider_file import case_to_dict
     for bad, text in [({"height_nm": -1.0, "island_diameter_nm": 18.0, "pitch_nm": 25.0}, "disk_pattern.height_nm"),
                       ({"height_nm": 1.0, "island_diameter_nm": 30.0, "pitch_nm": 25.0}, "island_diameter_nm"),
                       ({"height_nm": 1.0, "pitch_nm": 25.0}, "island_diameter_nm"),
@@ -164,7 +164,7 @@ def test_pattern_yaml_is_checked_and_round_trips():
 
 
 def test_dynamics_over_a_pattern_is_refused_by_name():
-    from hdd_sim_ros.core.airbearing.slider_dynamics import SliderDynamics
+    from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics
     case = load_case(FEMTO, overrides={"operating.disk_pattern": {"height_nm": 1.0, "island_diameter_nm": 18.0,
                                                                   "pitch_nm": 25.0}})
     with pytest.raises(ValueError, match="disk_pattern"):

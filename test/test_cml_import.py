@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.cml_import import load_cml
-from hdd_sim_ros.core.airbearing.slider_file import load_slider, save_slider
+from hdd_sim_ros.core.airbearing.design.cml_import import load_cml
+from hdd_sim_ros.core.airbearing.design.slider_file import load_slider, save_slider
 
 TFC3 = Path(__file__).resolve().parents[1] / "config" / "cml_cases" / "tfc3"
 UM = 1e-6

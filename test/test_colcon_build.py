@@ -125,7 +125,7 @@ def test_colcon_build_succeeds_and_installs_every_executable(workspace):
 
 def test_installed_package_is_imported_from_the_install_space(workspace):
     workspace.require_build()
-    proc = subprocess.run([sys.executable, "-c", f"import {PACKAGE}.core.newmark as m; print(m.__file__)"],
+    proc = subprocess.run([sys.executable, "-c", f"import {PACKAGE}.core.integrate.newmark as m; print(m.__file__)"],
                           env=workspace.env(), cwd=workspace.root, capture_output=True, text=True,
                           timeout=HELP_TIMEOUT_S)
     assert proc.returncode == 0, proc.stderr

@@ -22,7 +22,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from _annular_plate_exact import frequency_parameters
-from hdd_sim_ros.core.structural_model import rayleigh_coefficients
+from hdd_sim_ros.core.structure.structural_model import rayleigh_coefficients
 from hdd_sim_ros.core.structure.disk import (DiskParams, assemble_disk, build_disk, clamped,
                                               membrane_resultants, point_operator)
 from hdd_sim_ros.core.structure.disk_modes import disk_modes, quadratic_modes, rotating_frame_modes

@@ -1,5 +1,6 @@
 """drive config ``air_bearing.slider``: the linear air-bearing stand-in takes its stiffness and
-preload from flying a slider design (hdd_sim_ros.core.structure.drive.resolve_air_bearing)
+preload from flying a slider design (hdd_sim_ros.core.coupled.slider_stand_in.resolve_air_bearing; validating the drive
+flies nothing)
 instead of numbers copied by hand. Expected values: the steady solver's own result for the
 same design (fly_case), exactly; errors name the field."""
 import copy
@@ -10,8 +11,9 @@ import pytest
 import yaml
 
 from conftest import ROOT
-from hdd_sim_ros.components import drive_outputs
-from hdd_sim_ros.core.airbearing.fly import fly_case, load_case
+from hdd_sim_ros.participants import drive_outputs
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
+from hdd_sim_ros.core.coupled.slider_stand_in import resolve_air_bearing
 from hdd_sim_ros.core.structure.drive import load_drive_config
 
 SLIDER = "config/sliders/femto_multidepth_tfc.yaml"   # its own 193 x 193 settings: ~2.5 s to fly
@@ -35,7 +37,7 @@ def _with_air_bearing(raw, section):
 
 def test_slider_gives_the_solver_stiffness_and_the_design_preload(raw, monkeypatch):
     monkeypatch.chdir(ROOT)
-    cfg = load_drive_config(_with_air_bearing(raw, {"slider": SLIDER}))
+    cfg = resolve_air_bearing(load_drive_config(_with_air_bearing(raw, {"slider": SLIDER})))
     case = load_case(slider=SLIDER)
     expect = _expected_stiffness()
     np.testing.assert_array_equal(np.array(cfg.air_bearing.stiffness), expect)
@@ -54,7 +56,7 @@ def test_slider_replaces_numbers_already_in_the_section(raw, monkeypatch):
     """The default drive file has numbers; ``--set drive.air_bearing.slider=...`` must win."""
     monkeypatch.chdir(ROOT)
     section = {**raw["air_bearing"], "enabled": True, "slider": SLIDER}
-    cfg = load_drive_config(_with_air_bearing(raw, section))
+    cfg = resolve_air_bearing(load_drive_config(_with_air_bearing(raw, section)))
     np.testing.assert_array_equal(np.array(cfg.air_bearing.stiffness), _expected_stiffness())
 
 
@@ -65,4 +67,4 @@ def test_slider_replaces_numbers_already_in_the_section(raw, monkeypatch):
 def test_bad_slider_section_names_the_field(raw, section, message, monkeypatch):
     monkeypatch.chdir(ROOT)
     with pytest.raises(ValueError, match=message):
-        load_drive_config(_with_air_bearing(raw, section))
+        resolve_air_bearing(load_drive_config(_with_air_bearing(raw, section)))

@@ -12,7 +12,7 @@ import pytest
 import scipy.sparse.linalg as spla
 import yaml
 
-from hdd_sim_ros.core.newmark import NewmarkParams, NewmarkSolver
+from hdd_sim_ros.core.integrate.newmark import NewmarkParams, NewmarkSolver
 from hdd_sim_ros.core.shock import HalfSine
 from hdd_sim_ros.core.structure.drive import MODELS, apply_overrides, build_drive, load_drive_config
 

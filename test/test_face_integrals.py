@@ -1,4 +1,4 @@
-"""Exact face integrals of the gap (hdd_sim_ros.core.airbearing.face_integrals).
+"""Exact face integrals of the gap (hdd_sim_ros.core.airbearing.reynolds.face_integrals).
 
 Reference values are independent: the pad length along each strip of a triangle rail is
 derived by hand from the triangle's hypotenuse, and the across integral is done by
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from hdd_sim_ros.core.airbearing.geometry import Rail, SliderGeometry
-from hdd_sim_ros.core.airbearing.grid import Grid, sample_gap
+from hdd_sim_ros.core.airbearing.design.geometry import Rail, SliderGeometry
+from hdd_sim_ros.core.airbearing.reynolds.grid import Grid, sample_gap
 
 L = W = 1e-3
 HREF = 10e-9
@@ -115,9 +115,9 @@ def test_reynolds_face_coefficients_take_the_exact_path_for_rail_geometries():
     """face_coefficients: exact integrals when the geometry has rails ("auto"), the
     sub-point samples when asked (Grid.faces = "sampled"); both describe the same faces,
     so they agree to the staircase error of the samples (a few %, not exactly)."""
-    from hdd_sim_ros.core.airbearing.conditions import OperatingConditions
-    from hdd_sim_ros.core.airbearing.attitude import build_setup
-    from hdd_sim_ros.core.airbearing.face_coefficients import face_coefficients, uses_exact_faces
+    from hdd_sim_ros.core.airbearing.design.conditions import OperatingConditions
+    from hdd_sim_ros.core.airbearing.steady.attitude import build_setup
+    from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients, uses_exact_faces
     geo, g = triangle_case(0.0)
     cond = OperatingConditions(rpm=7200, radius_m=20e-3, preload_n=0.01)
     st = build_setup(geo, cond, g, HREF)
@@ -140,7 +140,7 @@ def test_pieces_tile_every_line_and_pairs_cover_every_face(along_x):
     """Structure of the (vectorised) build: on every line the pieces are in order, abut
     and span the node-to-node segment [a, b]; the line pairs of a face cover its CV
     extent (fractions sum to 1). Two crossing rails (an angled one) on a graded grid."""
-    from hdd_sim_ros.core.airbearing.face_integrals import build_face_quadrature
+    from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
     rails = (Rail("tri", ((X0, Y0), (X1, Y0), (X0, Y1)), depth_m=0.0),
              Rail("quad", ((0.5e-3, 0.1e-3), (0.9e-3, 0.3e-3), (0.7e-3, 0.9e-3), (0.45e-3, 0.5e-3)),
                   depth_m=0.5e-6))
@@ -165,7 +165,7 @@ def test_pieces_tile_every_line_and_pairs_cover_every_face(along_x):
 
 def test_uniform_pieces_without_rail_information():
     """A geometry without rails/edges: ``uniform_along`` equal pieces on every line."""
-    from hdd_sim_ros.core.airbearing.face_integrals import build_face_quadrature
+    from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
 
     class Plain:
         length_m, width_m = L, W

@@ -1,4 +1,4 @@
-"""Poiseuille flow factors of the generalized Reynolds equation (hdd_sim_ros.core.airbearing.flow_factor).
+"""Poiseuille flow factors of the generalized Reynolds equation (hdd_sim_ros.core.airbearing.reynolds.flow_factor).
 
 Sources of the expected numbers are named in each test. The Fukui-Kaneko database table
 (FK 1990) and the BGK tables that reprint the same flow rate (Sharipov & Seleznev 1998,
@@ -14,9 +14,9 @@ import math
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.flow_factor import (
+from hdd_sim_ros.core.airbearing.reynolds.flow_factor import (
     FLOW_FACTOR_MODELS, flow_factor, fukui_kaneko_qp, inverse_knudsen)
-from hdd_sim_ros.core.airbearing.conditions import SLIP_MODELS
+from hdd_sim_ros.core.airbearing.design.conditions import SLIP_MODELS
 from _bgk_poiseuille import abramowitz_t, poiseuille_flow_rate
 
 

@@ -1,4 +1,4 @@
-"""Dimple and limiter contact of the HGA (core/structure/hga_contact.py, dissertation 2.2.5).
+"""Dimple and limiter contact of the HGA (core/contact/hga_contact.py, dissertation 2.2.5).
 
 Closed forms: a two-mass system, load beam m1 on a spring k1 to the base, slider m2 on an
 air-bearing spring k2 to the disk (= the base), dimple (preload F0, stiffness k_d) between.
@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.newmark import NewmarkSolver
-from hdd_sim_ros.core.structure.hga_contact import DimpleContact, DimpleParams, contact_energy, solve_lcp
+from hdd_sim_ros.core.integrate.newmark import NewmarkSolver
+from hdd_sim_ros.core.contact.hga_contact import DimpleContact, DimpleParams, contact_energy, solve_lcp
 
 G = 9.80665
 M1, K1 = 2e-5, 200.0          # load beam tip: 20 mg on a 200 N/m hinge
@@ -180,7 +180,7 @@ def test_undamped_bouncing_on_dimple_and_limiter_never_gains_energy():
 
 
 # --- on the drive (coarse model I, dt 5 us) -------------------------------------------------
-from hdd_sim_ros.components.structural import StructuralComponent  # noqa: E402
+from hdd_sim_ros.participants.structural import StructuralParticipant  # noqa: E402
 from hdd_sim_ros.core.shock import HalfSine  # noqa: E402
 from hdd_sim_ros.lockstep.protocol import Tick  # noqa: E402
 from hdd_sim_ros.units import g_to_m_s2, ns_to_s  # noqa: E402
@@ -192,7 +192,7 @@ HGA_ON = {"drive.air_bearing.enabled": True, "drive.dimple.contact": True}
 
 
 def drive_run(g, extra, steps=200, dt_ns=5000):
-    comp = StructuralComponent({"model": "drive", "drive_model": "disk", "drive_cache_dir": "none",
+    comp = StructuralParticipant({"model": "drive", "drive_model": "disk", "drive_cache_dir": "none",
                                 **COARSE, **extra})
     pulse = HalfSine(g_to_m_s2(g), 0.5e-3)
     pos, dimple = [], []
@@ -245,7 +245,7 @@ def test_runs_without_the_hga_sections_are_unchanged(extra, tmp_path):
     its history is bit-identical to the same drive with both sections removed from the YAML."""
     import yaml
 
-    from hdd_sim_ros.components import drive_outputs
+    from hdd_sim_ros.participants import drive_outputs
     from hdd_sim_ros.core.structure.drive import load_drive_config
 
     from conftest import ROOT

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy import integrate, special, stats
 
-from hdd_sim_ros.core.airbearing.interface_forces import (VACUUM_PERMITTIVITY_F_M, InterfaceForces,
+from hdd_sim_ros.core.airbearing.reynolds.interface_forces import (VACUUM_PERMITTIVITY_F_M, InterfaceForces,
                                                          gw_integral)
 
 A, B = 1e-19, 1e-76   # reference 2.2.6: "typical values ... 1e-19 J and 1e-76 J m^6"
@@ -100,7 +100,7 @@ def test_tfc_design_flies_with_contact_and_intermolecular_forces():
     """The shipped TFC design with every interface force on converges to a finite balance
     (its recess reaches 2 um: the contact law must be 0 there, not NaN)."""
     from conftest import ROOT
-    from hdd_sim_ros.core.airbearing.fly import fly_case, load_case
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
     case = load_case(ROOT / "config/sliders/femto_multidepth_tfc.yaml",
                      overrides={"interface_forces.intermolecular": True, "interface_forces.contact": True})
     r = fly_case(case)

@@ -14,8 +14,8 @@ import pytest
 
 from test_slider_dynamics import L_M, H0, PLATE_CONDITIONS, _still
 from test_transient_reynolds import Flat
-from hdd_sim_ros.core.airbearing.modal_id import identify_modes
-from hdd_sim_ros.core.airbearing.slider_dynamics import SliderBody, SliderDynamics
+from hdd_sim_ros.core.airbearing.dynamics.modal_id import identify_modes
+from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderBody, SliderDynamics
 
 
 def _damped(t, f_hz, zeta, phase):

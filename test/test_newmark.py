@@ -1,4 +1,4 @@
-"""Properties of the Newmark-beta solver (hdd_sim_ros.core.newmark).
+"""Properties of the Newmark-beta solver (hdd_sim_ros.core.integrate.newmark).
 
 Sources of expected values:
 * Hughes, The Finite Element Method (Dover, 2000), ch. 9: the average-acceleration
@@ -16,8 +16,8 @@ import pytest
 import scipy.linalg
 import scipy.sparse as sp
 
-from hdd_sim_ros.core import newmark
-from hdd_sim_ros.core.newmark import (NewmarkParams, NewmarkSolver, State, TimeVaryingBlock,
+from hdd_sim_ros.core.integrate import newmark
+from hdd_sim_ros.core.integrate.newmark import (NewmarkParams, NewmarkSolver, State, TimeVaryingBlock,
                                       base_excitation_force)
 from hdd_sim_ros.units import NS_PER_S, ns_to_s, s_to_ns
 

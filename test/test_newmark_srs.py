@@ -2,16 +2,16 @@
 
 An undamped single-DOF oscillator (mass m, stiffness k = m (2 pi f_n)^2) on a base
 that undergoes the half-sine acceleration of :class:`hdd_sim_ros.core.shock.HalfSine`
-is integrated with :class:`hdd_sim_ros.core.newmark.NewmarkSolver` (average
+is integrated with :class:`hdd_sim_ros.core.integrate.newmark.NewmarkSolver` (average
 acceleration, beta = 1/4, gamma = 1/2) under the base-excitation load
-F = -M r a(t) (:func:`hdd_sim_ros.core.newmark.base_excitation_force`).  Its peak
+F = -M r a(t) (:func:`hdd_sim_ros.core.integrate.newmark.base_excitation_force`).  Its peak
 relative displacement max_t |u(t)| is compared with the closed form
-:func:`hdd_sim_ros.core.srs.half_sine_peak_relative_displacement`.
+:func:`_srs_exact.half_sine_peak_relative_displacement`.
 
 Source of the expected values: the undamped half-sine pulse response of
 C. M. Harris and A. G. Piersol, *Harris' Shock and Vibration Handbook*, 5th ed.,
 McGraw-Hill, 2002, ch. 8 (maximax of the primary and residual responses), as
-derived in the docstrings of ``hdd_sim_ros/core/srs.py``.
+derived in the docstrings of ``test/_srs_exact.py``.
 
 Tolerance 0.5 %: with at least 400 steps per natural period (omega dt <= 2 pi/400)
 the average-acceleration period error is (omega dt)^2 / 12 < 3e-5 (Hughes, *The
@@ -22,9 +22,9 @@ two orders of magnitude above the expected error (observed: below 2e-5 for every
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.newmark import NewmarkParams, NewmarkSolver, base_excitation_force
+from hdd_sim_ros.core.integrate.newmark import NewmarkParams, NewmarkSolver, base_excitation_force
 from hdd_sim_ros.core.shock import HalfSine
-from hdd_sim_ros.core.srs import half_sine_peak_relative_displacement
+from _srs_exact import half_sine_peak_relative_displacement
 from hdd_sim_ros.units import g_to_m_s2, ns_to_s
 
 PULSE_WIDTH_NS = 1_200_000

@@ -4,7 +4,7 @@ quasi-static limit, the sign conventions, the disk motion and the critical-shock
 Quasi-static reference: a shock much longer than the air bearing's response time is an
 extra load m a on the slider (m its mass; a positive shock pulls it away from the disk), so
 at the pulse's peak the clearance is the steady flight's at preload - m a (solve_attitude,
-same grid): an exact limit of the equations of core/airbearing/op_shock.py, which also
+same grid): an exact limit of the equations of core/coupled/op_shock.py, which also
 shows the nonlinear film (a closing gap stiffens it: the negative shock moves it less).
 """
 import dataclasses
@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, cli_env
-from hdd_sim_ros.core.airbearing.attitude import solve_attitude
-from hdd_sim_ros.core.airbearing.fly import load_case
-from hdd_sim_ros.core.airbearing.op_shock import lumped_disk_motion, op_shock
-from hdd_sim_ros.core.airbearing.slider_dynamics import SliderBody, SliderDynamics
+from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
+from hdd_sim_ros.core.airbearing.steady.fly import load_case
+from hdd_sim_ros.core.coupled.op_shock import lumped_disk_motion, op_shock
+from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderBody, SliderDynamics
 from hdd_sim_ros.core.shock import HalfSine
 from hdd_sim_ros.units import g_to_m_s2
 
@@ -100,8 +100,9 @@ def test_bad_arguments_are_named():
 def test_drive_disk_motion_is_the_published_disk_motion():
     """The FE disk model's gap rows give, at the slider centre, exactly the disk w that the
     structural integrator publishes (fh + pitch L/2 = w), and a shock moves it."""
-    from hdd_sim_ros.components.drive_outputs import build_plant, default_cache_dir, load_drive_spec
-    from hdd_sim_ros.core.airbearing.op_shock import drive_disk_motion
+    from hdd_sim_ros.core.coupled.drive_plant import build_plant, default_cache_dir
+    from hdd_sim_ros.participants.drive_outputs import load_drive_spec
+    from hdd_sim_ros.core.coupled.op_shock import drive_disk_motion
     from hdd_sim_ros.core.structure.parts_actuator import HAAParams
     spec = load_drive_spec({"drive_path": "config/drives/drive_2p5in.yaml", "drive_model": "disk",
                             "ramp_angle_rad": 1.15})

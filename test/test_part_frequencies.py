@@ -4,7 +4,7 @@ Source: dissertation Table 3.1 (section 3.3.1), "Structure model frequencies":
 HAA (fixed at the pivot) 1st bending 472 Hz, 2nd bending 1631 Hz, flexure 2489 Hz; base
 plate umbrella 1313 Hz, bending 2243 Hz, twisting 2595 Hz. Tolerance 5 % (the parametric
 parts are equivalent models of the reference's FE parts; defaults fitted by
-``bench/tune_parts.py``; the default drive's cast base plate by its ``casting`` target).
+``tools/calibration/tune_parts.py``; the default drive's cast base plate by its ``casting`` target).
 Default meshes are used (no coarsening), sparse shift-invert
 with sigma = 0 on the supported (positive definite) parts.
 

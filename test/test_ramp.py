@@ -1,4 +1,4 @@
-"""Disk-ramp contact (hdd_sim_ros.core.ramp) driven as a distributed integrator would.
+"""Disk-ramp contact (hdd_sim_ros.core.contact.ramp) driven as a distributed integrator would.
 
 Every simulation here runs the two-pass scheme of dissertation Figure 4.4 through
 ``NewmarkSolver.step``, ``NewmarkSolver.compliance``, ``RampContact.trial`` and
@@ -28,9 +28,9 @@ from typing import List, Optional
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.lumped_model import build_lumped_model
-from hdd_sim_ros.core.newmark import NewmarkSolver, State
-from hdd_sim_ros.core.ramp import (CONTACT_SCHEMES, DEFAULT_GAP_M, RAMP_MODELS, DeformableRamp, NoRamp,
+from hdd_sim_ros.core.structure.lumped_model import build_lumped_model
+from hdd_sim_ros.core.integrate.newmark import NewmarkSolver, State
+from hdd_sim_ros.core.contact.ramp import (CONTACT_SCHEMES, DEFAULT_GAP_M, RAMP_MODELS, DeformableRamp, NoRamp,
                                    RampContact, RigidRamp, _solve_lcp, make_ramp)
 from hdd_sim_ros.units import g_to_m_s2, ns_to_s
 
@@ -213,7 +213,7 @@ def test_deformable_ramp_moves_and_discrete_energy_balance_is_exact(scheme):
 
 
 def test_reference_scheme_gains_energy_against_a_light_deformable_ramp_impulse_scheme_does_not():
-    # documents the finding reported in hdd_sim_ros.core.ramp ("Contact time discretisation")
+    # documents the finding reported in hdd_sim_ros.core.contact.ramp ("Contact time discretisation")
     # (max total energy over 1.5 ms of a +400 G, 2 ms shock against the default 2 mg / 20 kHz top ramp)
     model, solver, d, Mr = lumped_setup()
     peak = {}

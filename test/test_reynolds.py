@@ -12,8 +12,8 @@ import pytest
 from scipy.integrate import quad
 
 from _reynolds_1d_reference import plane_slider_1d
-from hdd_sim_ros.core.airbearing.grid import make_grid, sample_gap
-from hdd_sim_ros.core.airbearing.reynolds import (ReynoldsSetup, face_coefficients,
+from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid, sample_gap
+from hdd_sim_ros.core.airbearing.reynolds.equation import (ReynoldsSetup, face_coefficients,
                                                   residual_and_jacobian, solve_reynolds)
 
 L_M, W_M = 1e-3, 1e-3

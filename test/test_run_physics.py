@@ -5,7 +5,7 @@ import pytest
 from hdd_sim_ros import launcher
 from hdd_sim_ros import scenario as scn
 from hdd_sim_ros.analysis import histories
-from hdd_sim_ros.core.srs import half_sine_peak_relative_displacement
+from _srs_exact import half_sine_peak_relative_displacement
 from hdd_sim_ros.units import g_to_m_s2
 
 FN_HZ = 1000.0
@@ -28,7 +28,7 @@ def _sdof_scenario(tmp_path, pulse_width_ms, extra=()):
 @pytest.mark.parametrize("fn_t", [0.2, 0.5, 1.0, 3.0])
 def test_exported_sdof_model_matches_closed_form_srs(tmp_path, fn_t):
     """Peak |u| within 0.5 % of the closed-form half-sine maximax (Harris' Shock and Vibration
-    Handbook ch. 8; derived in core/srs.py), run through shock generator + integrator."""
+    Handbook ch. 8; derived in test/_srs_exact.py), run through shock generator + integrator."""
     pulse_s = fn_t / FN_HZ
     result = launcher.run_single(_sdof_scenario(tmp_path, pulse_s * 1e3), tmp_path / "bag", "/srs")
     assert result.ok, result.reason

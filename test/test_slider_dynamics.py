@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from test_transient_reynolds import Flat, squeeze_force_closed_form
-from hdd_sim_ros.core.airbearing.conditions import OperatingConditions
-from hdd_sim_ros.core.airbearing.fly import load_case
-from hdd_sim_ros.core.airbearing.slider_dynamics import ALTIC_DENSITY_KG_M3, SliderBody, SliderDynamics
+from hdd_sim_ros.core.airbearing.design.conditions import OperatingConditions
+from hdd_sim_ros.core.airbearing.steady.fly import load_case
+from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import ALTIC_DENSITY_KG_M3, SliderBody, SliderDynamics
 from conftest import ROOT
 
 L_M, H0 = 1e-3, 1e-6

@@ -13,10 +13,10 @@ import pytest
 import yaml
 from matplotlib.path import Path as MplPath
 
-from hdd_sim_ros.core.airbearing.geometry import (BumpProtrusion, MapProtrusion, Rail, SliderGeometry,
+from hdd_sim_ros.core.airbearing.design.geometry import (BumpProtrusion, MapProtrusion, Rail, SliderGeometry,
                                                  WallProfile)
-from hdd_sim_ros.core.airbearing.polygon import PointIndex, contains
-from hdd_sim_ros.core.airbearing.slider_file import case_from_dict, load_slider, standard_air
+from hdd_sim_ros.core.airbearing.design.polygon import PointIndex, contains
+from hdd_sim_ros.core.airbearing.design.slider_file import case_from_dict, load_slider, standard_air
 
 SLIDERS = Path(__file__).resolve().parents[1] / "config" / "sliders"
 UM, MM, NM = 1e-6, 1e-3, 1e-9

@@ -1,4 +1,4 @@
-"""Closed-form half-sine response of an undamped SDOF oscillator (core.srs).
+"""Closed-form half-sine response of an undamped SDOF oscillator (test/_srs_exact.py).
 
 Independent reference: scipy.integrate.solve_ivp (DOP853, rtol=1e-11) on
 z'' + w^2 z = -A sin(pi t / T) for 0 <= t <= T and z'' + w^2 z = 0 afterwards,
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from hdd_sim_ros.core.srs import (
+from _srs_exact import (
     half_sine_peak_relative_displacement,
     half_sine_relative_displacement,
     half_sine_srs,

@@ -14,8 +14,8 @@ import pytest
 from hdd_sim_ros import launcher
 from hdd_sim_ros import scenario as scn
 from hdd_sim_ros.analysis import histories
-from hdd_sim_ros.components import drive_outputs
-from hdd_sim_ros.components.structural import StructuralComponent
+from hdd_sim_ros.core.coupled import drive_plant
+from hdd_sim_ros.participants.structural import StructuralParticipant
 from hdd_sim_ros.core.shock import HalfSine
 from hdd_sim_ros.lockstep.protocol import Tick
 from hdd_sim_ros.scenario import ScenarioError
@@ -39,13 +39,13 @@ def cache_dir(tmp_path_factory):
 
 
 def component(model, cache_dir, **extra):
-    return StructuralComponent({"model": "drive", "drive_model": model, "drive_cache_dir": str(cache_dir),
+    return StructuralParticipant({"model": "drive", "drive_model": model, "drive_cache_dir": str(cache_dir),
                                 **COARSE, **extra})
 
 
 def drive_history(comp, steps=STEPS):
     """(steps, 7) positions of OUTPUT_NAMES, driving compute/commit/outputs as the runtime does."""
-    out = []   # the shock generator's a(t_{n+1}) (components/shock_source.py), bit for bit
+    out = []   # the shock generator's a(t_{n+1}) (participants/shock_source.py), bit for bit
     for k in range(1, steps + 1):
         a = PULSE.acceleration_m_s2(ns_to_s(k * DT_NS))
         result = comp.compute(Tick(k - 1, 0, k * DT_NS, DT_NS), {"shock_generator": (a,)})
@@ -63,7 +63,7 @@ def responses(cache_dir):
 
 
 def test_fig_3_3_models_I_III_share_the_disk_response_and_II_IV_nearly(responses):
-    w = {m: r[:, drive_outputs.OUTPUT_NAMES.index("disk_at_slider_w")] for m, r in responses.items()}
+    w = {m: r[:, drive_plant.OUTPUT_NAMES.index("disk_at_slider_w")] for m, r in responses.items()}
     peak = np.abs(w["disk"]).max()
     assert peak > 0
     assert np.abs(w["disk"] - w["actuator"]).max() < 1e-9 * peak
@@ -74,29 +74,29 @@ def test_fig_3_3_models_I_III_share_the_disk_response_and_II_IV_nearly(responses
 @pytest.mark.parametrize("model", MODELS)
 def test_positive_shock_moves_the_disk_toward_the_slider(responses, model):
     """Section 3.2: the disk's largest excursion under a positive shock is toward the slider (-z)."""
-    w = responses[model][:, drive_outputs.OUTPUT_NAMES.index("disk_at_slider_w")]
+    w = responses[model][:, drive_plant.OUTPUT_NAMES.index("disk_at_slider_w")]
     assert w[np.argmax(np.abs(w))] < 0
 
 
 def test_suspension_changes_the_slider_motion_not_the_disk_motion(responses):
     """Section 3.3.1 / Fig. 3.4: I and III differ in the slider's response (pivot on the base
     plate in III) although their disk responses are equal; more than 1 % of the peak."""
-    s = {m: r[:, drive_outputs.OUTPUT_NAMES.index("slider_uz")] for m, r in responses.items()}
+    s = {m: r[:, drive_plant.OUTPUT_NAMES.index("slider_uz")] for m, r in responses.items()}
     assert np.abs(s["disk"] - s["actuator"]).max() > 0.01 * np.abs(s["disk"]).max()
 
 
 def test_constructing_does_not_build_and_publishes_rest(cache_dir, monkeypatch):
     """The launcher's check constructs every component: that must not build the drive model."""
-    monkeypatch.setattr(drive_outputs, "build_plant", lambda *a, **k: pytest.fail("built in the constructor"))
+    monkeypatch.setattr(drive_plant, "build_plant", lambda *a, **k: pytest.fail("built in the constructor"))
     comp = component("full", cache_dir)
     (_, msg), = comp.outputs(0)
-    assert list(msg.name) == list(drive_outputs.OUTPUT_NAMES)
+    assert list(msg.name) == list(drive_plant.OUTPUT_NAMES)
     assert list(msg.position) == [0.0] * 7
 
 
 def test_cached_model_is_loaded_and_gives_identical_steps(cache_dir, responses, monkeypatch):
     """A second construction in a fresh process state loads the cache file: bit-identical history."""
-    monkeypatch.setattr(drive_outputs, "_assemble_plant", lambda spec: pytest.fail("rebuilt despite the cache"))
+    monkeypatch.setattr(drive_plant, "_assemble_plant", lambda spec: pytest.fail("rebuilt despite the cache"))
     np.testing.assert_array_equal(drive_history(component("disk", cache_dir), steps=50), responses["disk"][:50])
 
 
@@ -104,8 +104,8 @@ def test_cache_key_follows_the_drive_config(cache_dir):
     a = component("disk", cache_dir).spec
     b = component("disk", cache_dir, **{"drive.disk.rpm": 7200}).spec
     c = component("full", cache_dir).spec
-    assert len({drive_outputs.cache_key(s) for s in (a, b)}) == 2
-    assert drive_outputs.cache_key(a) == drive_outputs.cache_key(component("disk", cache_dir).spec)
+    assert len({drive_plant.cache_key(s) for s in (a, b)}) == 2
+    assert drive_plant.cache_key(a) == drive_plant.cache_key(component("disk", cache_dir).spec)
     assert c.model == "full" and b.config.disk.rpm == 7200
 
 
@@ -121,7 +121,7 @@ def test_launcher_run_records_the_seven_outputs(tmp_path, cache_dir, responses):
     result = launcher.run_single(_coarse_scenario(cache_dir), tmp_path / "bag", "/drive_run")
     assert result.ok, result.reason
     h = histories(tmp_path / "bag")
-    for i, name in enumerate(drive_outputs.OUTPUT_NAMES):
+    for i, name in enumerate(drive_plant.OUTPUT_NAMES):
         t, v = h[f"structure/{name}"]
         assert t[0] == 0.0 and v[0] == 0.0     # the state at rest before the first step
         np.testing.assert_array_equal(v[1:], responses["disk"][:len(v) - 1, i])
@@ -156,7 +156,7 @@ def test_top_ramp_caps_the_disk_at_the_ramp_node(tmp_path, cache_dir):
         "contact_point", "output_name", "override_without_drive"])
 def test_bad_drive_input_names_the_field(params, needles):
     with pytest.raises(ScenarioError) as err:
-        StructuralComponent({"model": "drive", **params})
+        StructuralParticipant({"model": "drive", **params})
     for needle in needles:
         assert needle in str(err.value), str(err.value)
 

@@ -19,10 +19,10 @@ import pytest
 import scipy.io
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.lumped_model import (LUMPED_DOF_NAMES, LumpedDriveParams, build_lumped_model,
+from hdd_sim_ros.core.structure.lumped_model import (LUMPED_DOF_NAMES, LumpedDriveParams, build_lumped_model,
                                            component_modal_frequencies_hz, derive_lumped_values,
                                            umbrella_mode)
-from hdd_sim_ros.core.structural_model import (MATRIX_MARKET_KEYS, StructuralModel, load_matrix_market,
+from hdd_sim_ros.core.structure.structural_model import (MATRIX_MARKET_KEYS, StructuralModel, load_matrix_market,
                                                load_npz, modal_frequencies_hz, rayleigh_coefficients,
                                                rayleigh_damping)
 
@@ -323,7 +323,7 @@ def test_lumped_component_frequencies_hit_table_3_1():
 def test_lumped_assembled_frequencies_lie_in_documented_bands():
     f = modal_frequencies_hz(build_lumped_model(), 4)
     print("assembled modes (Hz):", f)
-    # bands documented in hdd_sim_ros.core.lumped_model ("Resulting frequencies")
+    # bands documented in hdd_sim_ros.core.structure.lumped_model ("Resulting frequencies")
     assert abs(f[0] / 1043.0 - 1.0) <= 0.01
     assert 2e3 <= f[2] <= 4e3
     assert 100e3 <= f[3] <= 200e3

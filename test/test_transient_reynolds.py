@@ -21,9 +21,9 @@ import math
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.grid import make_grid, sample_gap
-from hdd_sim_ros.core.airbearing.reynolds import ReynoldsSetup, face_coefficients, solve_reynolds
-from hdd_sim_ros.core.airbearing.transient import TransientReynolds, bdf2_coefficients
+from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid, sample_gap
+from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup, face_coefficients, solve_reynolds
+from hdd_sim_ros.core.airbearing.reynolds.transient import TransientReynolds, bdf2_coefficients
 
 MU, PA, H0, L_M = 1.8e-5, 1e5, 1e-6, 1e-3
 

@@ -7,7 +7,7 @@
 The slider flies at its steady attitude on a uniform grid, a short pulse of force and
 moments taps it, and the free response gives the air-bearing modes (natural frequency,
 damping ratio, pitch/roll/vertical, nodal line): reference section 6.3. See
-hdd_sim_ros/core/airbearing/tap_test.py.
+hdd_sim_ros/core/airbearing/dynamics/tap_test.py.
 """
 import json
 import sys
@@ -55,7 +55,7 @@ def summary(result, grid, dt_s):
 
 
 def main(args):
-    from hdd_sim_ros.core.airbearing.tap_test import tap_test
+    from hdd_sim_ros.core.airbearing.dynamics.tap_test import tap_test
     try:
         case = load_case(args)
         result = tap_test(case.geometry, case.conditions, grid=(args.grid, args.grid), dt_s=args.dt_us * S_PER_US,

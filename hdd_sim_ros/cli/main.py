@@ -2,7 +2,13 @@
 import argparse
 import sys
 
-from hdd_sim_ros.cli import analyze, dynamics, modes, opshock, play, run, steady
+from hdd_sim_ros.cli import analyze
+from hdd_sim_ros.cli import dynamics
+from hdd_sim_ros.cli import modes
+from hdd_sim_ros.cli import opshock
+from hdd_sim_ros.cli import play
+from hdd_sim_ros.cli import run
+from hdd_sim_ros.cli import steady
 
 VERBS = {"run": run, "analyze": analyze, "play": play, "steady": steady, "dynamics": dynamics, "opshock": opshock,
          "modes": modes}

@@ -10,7 +10,7 @@ disk moves toward the slider and the slider is pulled away); the disk under the 
 as the lumped drive's disk does (or not at all: --disk rigid). Reports the minimum clearance
 and when, and whether the interface fails (clearance <= --failure-nm, default 0); with
 --critical, the smallest failing amplitude per pulse width (bisection to --tolerance-g).
-Physics: hdd_sim_ros/core/airbearing/op_shock.py (what the one-way coupling leaves out).
+Physics: hdd_sim_ros/core/coupled/op_shock.py (what the one-way coupling leaves out).
 """
 import json
 import sys
@@ -44,9 +44,9 @@ def add_arguments(parser):
 
 
 def main(args):
-    from hdd_sim_ros.core.airbearing.attitude import solve_attitude
-    from hdd_sim_ros.core.airbearing.op_shock import critical_shock, drive_disk_motion, lumped_disk_motion, op_shock
-    from hdd_sim_ros.core.airbearing.slider_dynamics import SliderDynamics
+    from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
+    from hdd_sim_ros.core.coupled.op_shock import critical_shock, drive_disk_motion, lumped_disk_motion, op_shock
+    from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics
     from hdd_sim_ros.core.shock import HalfSine
     try:
         case = load_case(args)
@@ -65,8 +65,8 @@ def main(args):
 
         spec = None
         if args.disk == "drive":
-            from hdd_sim_ros.components.drive_outputs import load_drive_spec
-            from hdd_sim_ros.components.structural import SCHEMA
+            from hdd_sim_ros.participants.drive_outputs import load_drive_spec
+            from hdd_sim_ros.participants.structural import SCHEMA
             defaults = SCHEMA.parse({})
             spec = load_drive_spec({"drive_path": args.drive, "drive_model": args.drive_model,
                                     "ramp_angle_rad": defaults["ramp_angle_rad"]})

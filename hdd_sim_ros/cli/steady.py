@@ -33,7 +33,7 @@ def _overrides(pairs):
 
 def load_case(args):
     """The SliderCase the arguments name (ValueError with a message on bad input)."""
-    from hdd_sim_ros.core.airbearing.fly import load_case as load
+    from hdd_sim_ros.core.airbearing.steady.fly import load_case as load
     return load(args.slider, args.cml, _overrides(args.set))
 
 
@@ -58,7 +58,7 @@ def result_summary(result):
 
 
 def main(args):
-    from hdd_sim_ros.core.airbearing.fly import fly_case
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
     try:
         case = load_case(args)
     except (ValueError, OSError) as exc:

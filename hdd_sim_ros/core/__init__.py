@@ -16,46 +16,41 @@ scripted on its own.
   base; +z points from the head toward the disk surface it flies over, and a
   positive shock moves the disk toward the slider (:mod:`.newmark`).
 
-Modules
--------
+Packages
+--------
 :mod:`.shock`
-    Base-acceleration pulses: half-sine, haversine, tabulated/CSV profiles and
-    live accelerometer samples.
-:mod:`.srs`
-    Closed-form response of an undamped oscillator to a half-sine pulse and the
-    half-sine shock response spectrum (reference solution for validation).
-:mod:`.newmark`
-    Newmark-beta integrator with equality constraints, impulsive loads,
-    time-varying bearing blocks and one-step compliances.
-:mod:`.structural_model`
-    :class:`~.structural_model.StructuralModel` (M, C, K, influence vector r,
-    DOF names) and loaders for user-exported FE matrices (.npz, Matrix Market).
-:mod:`.lumped_model`
-    The four-DOF lumped disk-and-suspension model used as the default drive.
-:mod:`.ramp`
-    Unilateral disk-ramp contact (none / rigid / deformable ramps, top on the
-    slider's side and bottom on the other) with the two-pass trial/commit
-    protocol of the distributed integrator.
-:mod:`.block_factor`
-    Linear solvers of the Newmark step: the constant part factored once, the
-    time-varying bearing blocks by a Woodbury update or by the block (Schur)
-    factorization of eq. 2.58.
+    Base-acceleration pulses: half-sine, haversine, tabulated/CSV profiles and live
+    accelerometer samples.
+:mod:`.integrate`
+    Newmark-beta with equality constraints, impulsive loads, time-varying bearing blocks
+    and one-step compliances, and its block factorizations; shared by the structure, the
+    contacts and the slider.
 :mod:`.structure`
-    The multi-body drive: spinning-disk FEM, parametric parts, Guyan reduction,
-    FDB and ball-bearing couplings, assembly of the models I-IV, labelled modes.
+    The multi-body drive: spinning-disk FEM, parametric parts, Guyan reduction, FDB and
+    ball-bearing couplings, assembly of the models I-IV, labelled modes; the lumped drive
+    and user-exported matrices (:mod:`.structure.structural_model`).
+:mod:`.contact`
+    The unilateral contact laws: disk-ramp contact, the dimple and limiter.
 :mod:`.airbearing`
-    The slider air bearing: ABS geometry and importers, generalized Reynolds
-    equation with slip, interfacial forces, steady flying attitude.
+    The slider air bearing: design and import, the discretised generalized Reynolds
+    equation with slip and interface forces, steady flight, dynamics and identification,
+    bit-patterned media.
+:mod:`.coupled`
+    The only place that joins the structure and the air bearing (the drive plant with its
+    gap rows and linear stand-in, the op-shock of the interface); :mod:`.structure` and
+    :mod:`.airbearing` never import each other (``test/test_layout.py``).
+:mod:`.validate`
+    The shared "must be a positive number" check.
 
 One op-shock step
 -----------------
 Advancing the structure from ``t_n`` to ``t_{n+1} = t_n + dt_ns`` (dissertation
-Figure 4.4; pseudo-code in the :mod:`.ramp` module docstring):
+Figure 4.4; pseudo-code in the :mod:`.contact.ramp` module docstring):
 
 1. Pulse: evaluate the base acceleration ``a(t_{n+1})`` from the
    :mod:`.shock` pulse.
 2. Base-excitation force: ``F = -M r a(t_{n+1})``
-   (:func:`.newmark.base_excitation_force`, or a precomputed ``M r``).
+   (:func:`.integrate.newmark.base_excitation_force`, or a precomputed ``M r``).
 3. Newmark step: ``NewmarkSolver.step(state, dt_ns, F)`` with no contact force
    (pass 1), plus the one-step compliance of the disk's ramp DOF
    (``NewmarkSolver.compliance``).
@@ -70,15 +65,8 @@ Figure 4.4; pseudo-code in the :mod:`.ramp` module docstring):
    so the ramp states and multipliers advance to ``t_{n+1}``.
 
 The submodules are not imported here, so ``import hdd_sim_ros.core`` stays
-cheap; import the one you need, e.g. ``from hdd_sim_ros.core.newmark import
+cheap; import the one you need, e.g. ``from hdd_sim_ros.core.integrate.newmark import
 NewmarkSolver``.
 """
 
-__all__ = [
-    "shock",
-    "srs",
-    "newmark",
-    "structural_model",
-    "lumped_model",
-    "ramp",
-]
+__all__ = ["shock", "integrate", "structure", "contact", "airbearing", "coupled", "validate"]

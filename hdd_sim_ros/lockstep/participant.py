@@ -1,6 +1,6 @@
 """ParticipantRuntime: runs one component in lockstep over a bus.
 
-A *component* (see :mod:`hdd_sim_ros.components`) knows physics, not messaging. It declares
+A *component* (see :mod:`hdd_sim_ros.participants`) knows physics, not messaging. It declares
 
 * ``name``: participant name (the node name),
 * ``inputs``: ``{participant: feedback}``; ``feedback=False`` means the value of the same

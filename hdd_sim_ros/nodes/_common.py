@@ -105,7 +105,7 @@ def run_participant(component_cls, argv=None):
         from std_msgs.msg import Float64MultiArray
         proc.bus.advertise(REPORT_TOPIC, DiagnosticStatus)
         proc.bus.advertise(DATA_PREFIX + name, Float64MultiArray)
-        from hdd_sim_ros.components import output_types
+        from hdd_sim_ros.participants import output_types
         for topic, msg_type in output_types(component):
             proc.bus.advertise(topic, msg_type)
         runtime = ParticipantRuntime(component, proc.bus)

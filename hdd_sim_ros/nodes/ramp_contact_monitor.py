@@ -1,12 +1,12 @@
-"""``ros2 run hdd_sim_ros ramp_contact_monitor``: the ramp_contact_monitor lockstep participant (physics in components/ramp_monitor.py)."""
+"""``ros2 run hdd_sim_ros ramp_contact_monitor``: the ramp_contact_monitor lockstep participant (physics in participants/ramp_monitor.py)."""
 import sys
 
-from hdd_sim_ros.components.ramp_monitor import RampComponent
+from hdd_sim_ros.participants.ramp_monitor import RampParticipant
 from hdd_sim_ros.nodes._common import run_participant
 
 
 def main(args=None):
-    return run_participant(RampComponent, args)
+    return run_participant(RampParticipant, args)
 
 
 if __name__ == "__main__":

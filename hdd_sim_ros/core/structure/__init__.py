@@ -18,7 +18,12 @@ Workflow
    the FDB and the pivot ball bearings (:mod:`.bearings`, eqs. 2.18, 2.22, 2.38-2.47) and
    assemble (:mod:`.assembly`, eqs. 2.28-2.48); :mod:`.drive` does all of this from a drive
    YAML for the models I-IV of section 3.3.1.
-4. Advance in time with :mod:`hdd_sim_ros.core.newmark`, the HGA's dimple and limiter
-   contact solved each step by :mod:`.hga_contact` (optional, with a linear air-bearing
-   stand-in); labelled modes of the assembly in :mod:`.modes`.
+4. Advance in time with :mod:`hdd_sim_ros.core.integrate.newmark`, the HGA's dimple and
+   limiter contact solved each step by :mod:`hdd_sim_ros.core.contact.hga_contact`
+   (optional); labelled modes of the assembly in :mod:`.modes`.
+
+Simpler structures: :mod:`.structural_model` (M, C, K, r and DOF names; loaders for .npz
+and Matrix Market matrices exported from an FE tool) and :mod:`.lumped_model` (the few-DOF
+lumped drive of the default scenario). The air bearing never enters here: the linear
+stand-in and the nonlinear coupling live in :mod:`hdd_sim_ros.core.coupled`.
 """

@@ -9,7 +9,7 @@ Workflow
    the stationary part and rotating part II (eqs. 2.29, 2.32, 2.34) in one product.
 3. Bearings (eq. 2.48): each coupling block acts on ``u_full`` rows ``b``; on the
    assembled DOFs it is ``T_b^T K_b T_b``.  Constant blocks are added to C and K;
-   time-varying ones become :class:`~hdd_sim_ros.core.newmark.TimeVaryingBlock` objects.
+   time-varying ones become :class:`~hdd_sim_ros.core.integrate.newmark.TimeVaryingBlock` objects.
 4. Base excitation: the drive is held at its base-plate screw points, which are fixed
    DOFs (motion relative to the base is zero); the shock enters as ``F = -M r a(t)``
    with ``r`` the rigid translation of the whole drive along z (1 on ``uz`` and ``w``).
@@ -24,8 +24,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.newmark import TimeVaryingBlock
-from hdd_sim_ros.core.structural_model import StructuralModel
+from hdd_sim_ros.core.integrate.newmark import TimeVaryingBlock
+from hdd_sim_ros.core.structure.structural_model import StructuralModel
 from hdd_sim_ros.core.structure.bearings import BearingCoupling
 from hdd_sim_ros.core.structure.component import Component
 from hdd_sim_ros.core.structure.ties import Fix, Tie

@@ -32,7 +32,7 @@ Two geometries are handled (:func:`bearing_coupling` picks by the number of node
   ``k_radial`` (lateral), ``k_axial`` are shared equally by the ``N`` stationary nodes
   (``2 k_radial / N`` radial, ``k_axial / N`` axial per node); tilt stiffness then follows
   from the ring geometry.  With a time-varying angle this is a
-  :class:`~hdd_sim_ros.core.newmark.TimeVaryingBlock`.
+  :class:`~hdd_sim_ros.core.integrate.newmark.TimeVaryingBlock`.
 
 ``theta(t)`` is the angle of the rotating unit's frame in the stationary frame (rad):
 ``Omega t`` for a hub modelled in its rotating frame, the actuator angle for the sleeve.

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.structural_model import rayleigh_coefficients
+from hdd_sim_ros.core.structure.structural_model import rayleigh_coefficients
 from hdd_sim_ros.core.structure.component import Component
 from hdd_sim_ros.core.structure.disk_element import ring_matrices, shape_functions
 
@@ -241,7 +241,7 @@ def build_disk(params: DiskParams, matrices: DiskMatrices = None) -> Component:
     """The disk Component at ``params.rpm`` (eqs. 2.10-2.13), interface ``"clamp"``.
 
     ``C = alpha1 M + alpha2 K_bending + G`` with (alpha1, alpha2) from
-    :func:`~hdd_sim_ros.core.structural_model.rayleigh_coefficients` (eq. 2.11). The
+    :func:`~hdd_sim_ros.core.structure.structural_model.rayleigh_coefficients` (eq. 2.11). The
     stiffness-proportional part uses the bending stiffness only, so that it does not change
     with speed (eq. 2.11 writes K_disk; at 5400 rpm the centrifugal part is a few % of it).
     """

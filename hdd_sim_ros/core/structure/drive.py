@@ -16,9 +16,10 @@ bearing; results unchanged):
 * ``air_bearing: {stiffness: 3x3, damping: 3x3, preload_n}`` -- a linear air-bearing
   stand-in between the slider (uz, rx, ry) and the disk under it (w and its slopes),
   ``stiffness`` = d(F, M_pitch, M_roll)/d(fh, pitch, roll) of a steady solution
-  (:func:`.hga_contact.air_bearing_matrices`; :class:`AirBearingStandIn`), or
-  ``air_bearing: {slider: DESIGN.yaml}`` to take both from flying that design
-  (:func:`resolve_air_bearing`);
+  (:func:`hdd_sim_ros.core.coupled.slider_stand_in.air_bearing_matrices`;
+  :class:`AirBearingStandIn`), or ``air_bearing: {slider: DESIGN.yaml}`` to take both from
+  flying that design (:func:`hdd_sim_ros.core.coupled.slider_stand_in.resolve_air_bearing`,
+  which the coupled layer calls before building: validating a drive never flies a slider);
 * ``dimple: {contact: true, limiter_gap_m, limiter_stiffness_n_m, preload_n, impulsive}`` --
   the dimple becomes a unilateral contact with preload (``preload_n``, default the air
   bearing's) and limiters (:mod:`.hga_contact`; :class:`DimpleSection`). The HAA is then
@@ -63,7 +64,7 @@ from hdd_sim_ros.core.structure.guyan import guyan_reduce, select_masters
 from hdd_sim_ros.core.structure.ties import RIGID_KINDS, fix, nodal_tie, rigid_tie
 
 __all__ = ["DriveConfig", "DriveModel", "MODELS", "AirBearingStandIn", "DimpleSection", "load_drive_config",
-           "resolve_air_bearing", "build_drive", "apply_overrides"]
+           "build_drive", "apply_overrides"]
 
 ROTATING_PARTS = ("hub", "sleeve", "haa")
 """Parts that turn with the disk (hub) or swing with the actuator (sleeve, HAA)."""
@@ -109,7 +110,8 @@ class AirBearingStandIn:
     enabled : false keeps the numbers in the file without using them (the loader drops it)
     slider : a slider design (YAML, ``config/sliders/README.md``) flown by the steady
         air-bearing solver to give ``stiffness`` and ``preload_n`` instead of writing them
-        (:func:`resolve_air_bearing`); None = the numbers given
+        (:func:`hdd_sim_ros.core.coupled.slider_stand_in.resolve_air_bearing`, before the
+        plant is built); None = the numbers given
     """
 
     stiffness: tuple | None = None
@@ -119,7 +121,7 @@ class AirBearingStandIn:
     slider: str | None = None
 
     def __post_init__(self):
-        if self.stiffness is None and self.enabled is True:
+        if self.stiffness is None and self.enabled is True and not self.slider:
             raise ValueError("drive config air_bearing.stiffness: required (a 3x3 list), or give "
                              "slider: a design to fly")
         for name in ("stiffness", "damping"):
@@ -187,14 +189,18 @@ class DriveConfig:
         """True when the ``dimple`` section asks for the unilateral contact."""
         return self.dimple is not None and self.dimple.contact
 
+    def haa_params(self):
+        """The :class:`.parts_actuator.HAAParams` of the ``haa`` section (built-in HAA)."""
+        from hdd_sim_ros.core.structure.parts_actuator import HAAParams
+        return _dataclass_from(HAAParams, _section(self.raw, ("haa",)), "haa")
+
     def dimple_params(self):
         """:class:`.hga_contact.DimpleParams` of the ``dimple`` section (with the HAA's
         ``dimple_stiffness_n_m``), or None without the contact."""
         if not self.dimple_contact:
             return None
-        from hdd_sim_ros.core.structure.hga_contact import DimpleParams
-        from hdd_sim_ros.core.structure.parts_actuator import HAAParams
-        haa = _dataclass_from(HAAParams, _section(self.raw, ("haa",)), "haa")
+        from hdd_sim_ros.core.contact.hga_contact import DimpleParams
+        haa = self.haa_params()
         d = self.dimple
         preload = d.preload_n if d.preload_n is not None else self.air_bearing.preload_n
         return DimpleParams(preload, haa.dimple_stiffness_n_m, d.limiter_gap_m, d.limiter_stiffness_n_m, d.impulsive)
@@ -262,31 +268,6 @@ def apply_overrides(raw: Mapping, settings) -> dict:
     return out
 
 
-def resolve_air_bearing(raw: Mapping) -> Mapping:
-    """``raw`` with an enabled ``air_bearing.slider`` replaced by the numbers it stands for:
-    the design flown by :func:`..airbearing.fly.fly_case` with its own solver settings gives
-    ``stiffness`` (its 3x3 total derivative, SI) and ``preload_n`` (its gram load), replacing
-    any given (so ``--set drive.air_bearing.slider=...`` works on a drive file that has
-    numbers). They land in the config (the drive cache key follows the design's content);
-    ``slider`` stays as the record of where they came from. ValueError names the field."""
-    ab = raw.get("air_bearing")
-    if not isinstance(ab, Mapping) or not ab.get("slider") or ab.get("enabled", True) is False:
-        return raw
-    from hdd_sim_ros.core.airbearing.fly import fly_case, load_case
-    try:
-        case = load_case(slider=str(ab["slider"]))
-    except (ValueError, OSError) as exc:
-        raise ValueError(f"drive config air_bearing.slider: {exc}") from None
-    result = fly_case(case)
-    if not result.converged:
-        raise ValueError(f"drive config air_bearing.slider: {ab['slider']} did not fly "
-                         f"({result.message})")
-    out = dict(raw)
-    out["air_bearing"] = {**ab, "stiffness": np.asarray(result.stiffness, float).tolist(),
-                          "preload_n": float(case.conditions.preload_n)}
-    return out
-
-
 def load_drive_config(raw: Mapping) -> DriveConfig:
     """Validate a parsed drive YAML mapping (sections :data:`SECTIONS`)."""
     if not isinstance(raw, Mapping):
@@ -321,7 +302,6 @@ def load_drive_config(raw: Mapping) -> DriveConfig:
         if isinstance(n, bool) or not isinstance(n, int) or n < 0:
             raise ValueError(f"drive config reduction.{name} must be a number of master DOFs >= 0 "
                              f"(0 keeps the full model), got {n!r}")
-    raw = resolve_air_bearing(raw)
     optional = {}
     for key, cls in (("air_bearing", AirBearingStandIn), ("dimple", DimpleSection)):
         if raw.get(key) is not None:

@@ -11,7 +11,7 @@ Any part section of a drive YAML (``hub``, ``housing``, ``base``, ``pivot.shaft`
         slider: [slider.ux, slider.uy, slider.uz, slider.rx, slider.ry, slider.rz]
         tab: [tab.uz]
 
-The matrices use the formats of :mod:`hdd_sim_ros.core.structural_model` (``.npz`` with
+The matrices use the formats of :mod:`hdd_sim_ros.core.structure.structural_model` (``.npz`` with
 ``M``, ``K``, optional ``C``, ``r``, ``dof_names``; or a Matrix Market spec). DOF names must
 be ``"<node>.<kind>"`` (:mod:`.component`). ``coords`` may be left out when the ``.npz`` holds
 a ``coords`` array. Relative paths are taken from the current working directory. The
@@ -27,7 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 import yaml
 
-from hdd_sim_ros.core.structural_model import load_matrix_market, load_npz
+from hdd_sim_ros.core.structure.structural_model import load_matrix_market, load_npz
 from hdd_sim_ros.core.structure.component import Component
 
 KEYS = ("exported", "coords", "interfaces")

@@ -34,7 +34,7 @@ import scipy.linalg as sl
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .component import Component
+from hdd_sim_ros.core.structure.component import Component
 
 __all__ = ["guyan_reduce", "select_masters", "slave_cutoff_hz", "master_indices"]
 

@@ -28,11 +28,11 @@ Workflow
 Elements: :mod:`.frame_element` (shafts, sleeves, flexure), :mod:`.plate_element` (base
 plate, arm, load beam); assembly, rigid links and supports: :mod:`.parts_builder`.
 """
-from .parts_actuator import HAAParams, build_haa
-from .parts_base import BASE_SUPPORTS, BasePlateParams, build_base_plate
-from .parts_builder import ALUMINIUM, STAINLESS, STEEL, Material, RayleighDamping
-from .parts_pivot import PivotShaftParams, PivotSleeveParams, build_pivot_shaft, build_pivot_sleeve
-from .parts_spindle import HousingParams, HubParams, build_housing, build_hub
+from hdd_sim_ros.core.structure.parts_actuator import HAAParams, build_haa
+from hdd_sim_ros.core.structure.parts_base import BASE_SUPPORTS, BasePlateParams, build_base_plate
+from hdd_sim_ros.core.structure.parts_builder import ALUMINIUM, STAINLESS, STEEL, Material, RayleighDamping
+from hdd_sim_ros.core.structure.parts_pivot import PivotShaftParams, PivotSleeveParams, build_pivot_shaft, build_pivot_sleeve
+from hdd_sim_ros.core.structure.parts_spindle import HousingParams, HubParams, build_housing, build_hub
 
 __all__ = ["HAAParams", "build_haa", "BASE_SUPPORTS", "BasePlateParams", "build_base_plate",
            "ALUMINIUM", "STAINLESS", "STEEL", "Material", "RayleighDamping",

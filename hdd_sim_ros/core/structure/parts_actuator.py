@@ -45,7 +45,7 @@ some lateral sway of the slider, the pitch mode next at about 2.86 kHz), i.e. a 
 more than half of the kinetic energy in the slider and more than half of the strain energy
 in the flexure and dimple (the ``flexure`` label of :mod:`.modes` uses the same slider
 kinetic-energy criterion). Defaults (hinge, arm and flexure width) were fitted with
-``bench/tune_parts.py``: 472.0 / 1631.0 / 2489.0 Hz with the pivot fixed (flexure gauge
+``tools/calibration/tune_parts.py``: 472.0 / 1631.0 / 2489.0 Hz with the pivot fixed (flexure gauge
 14 um, 2 mm outriggers 1.4 mm apart, load beam 100 um equivalent thickness put the
 third bending mode, 2.94 kHz, above the gimbal modes).
 """
@@ -55,8 +55,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .component import Component
-from .parts_builder import (ALUMINIUM, KINDS6, STAINLESS, Material, PartBuilder, RayleighDamping, axis_grid,
+from hdd_sim_ros.core.structure.component import Component
+from hdd_sim_ros.core.structure.parts_builder import (ALUMINIUM, KINDS6, STAINLESS, Material, PartBuilder, RayleighDamping, axis_grid,
                             check_positive, rect_section, strip_mesh)
 
 __all__ = ["HAAParams", "build_haa"]
@@ -72,10 +72,10 @@ class HAAParams:
     arm_bore_radius_m: float = 4.0e-3
     arm_root_width_m: float = 9.0e-3
     arm_tip_width_m: float = 5.0e-3
-    arm_thickness_m: float = 0.64e-3         # Table 3.1 fit (2nd bending), bench/tune_parts.py
+    arm_thickness_m: float = 0.64e-3         # Table 3.1 fit (2nd bending), tools/calibration/tune_parts.py
     arm_material: Material = ALUMINIUM
     hinge_length_m: float = 2.0e-3
-    hinge_thickness_m: float = 0.173e-3      # Table 3.1 fit (1st bending), bench/tune_parts.py
+    hinge_thickness_m: float = 0.173e-3      # Table 3.1 fit (1st bending), tools/calibration/tune_parts.py
     load_beam_length_m: float = 0.015
     load_beam_root_width_m: float = 5.0e-3
     load_beam_tip_width_m: float = 1.5e-3
@@ -83,7 +83,7 @@ class HAAParams:
     load_beam_material: Material = STAINLESS
     tab_length_m: float = 1.5e-3
     flexure_length_m: float = 2.0e-3
-    flexure_width_m: float = 0.174e-3        # Table 3.1 fit (flexure mode), bench/tune_parts.py
+    flexure_width_m: float = 0.174e-3        # Table 3.1 fit (flexure mode), tools/calibration/tune_parts.py
     flexure_thickness_m: float = 14e-6
     flexure_gap_m: float = 1.4e-3            # two gimbal outriggers 1.4 mm apart (0: one strip)
     flexure_material: Material = STAINLESS

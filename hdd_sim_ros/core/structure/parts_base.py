@@ -24,13 +24,13 @@ with the screw positions.
 
 Default dimensions (Table 3.1 of the reference: umbrella 1313, bending 2243, twisting
 2595 Hz as the first three elastic modes, pinned at the screws) come from
-``bench/tune_parts.py`` (scipy least squares on thickness, length, width and the screw-pair
+``tools/calibration/tune_parts.py`` (scipy least squares on thickness, length, width and the screw-pair
 spacing); with screws at the four corners a flat plate of any realistic aspect ratio has
 its twisting mode far above the second bending mode, while pairs of screws near the long
 centre line leave the twist soft (its nodal lines pass near them).
 
 Casting features (all off by default, so ``BasePlateParams()`` is the flat plate above; the
-default drive ``config/drives/drive_2p5in.yaml`` switches them on, see ``bench/tune_parts.py``):
+default drive ``config/drives/drive_2p5in.yaml`` switches them on, see ``tools/calibration/tune_parts.py``):
   ``boss_thickness_m`` / ``boss_plate_radius_m`` -- the floor elements whose centre lies
   within ``boss_plate_radius_m`` of the spindle or the pivot get the thickness
   ``boss_thickness_m`` (the cast bosses the motor flange and the pivot shaft sit in);
@@ -55,8 +55,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .component import Component
-from .parts_builder import ALUMINIUM, KINDS6, Material, PartBuilder, RayleighDamping, check_positive, rect_section
+from hdd_sim_ros.core.structure.component import Component
+from hdd_sim_ros.core.structure.parts_builder import ALUMINIUM, KINDS6, Material, PartBuilder, RayleighDamping, check_positive, rect_section
 
 __all__ = ["BasePlateParams", "build_base_plate", "BASE_SUPPORTS", "SCREW_LAYOUTS"]
 
@@ -73,7 +73,7 @@ class BasePlateParams:
     width_m: float = 0.070
     x_min_m: float = -0.040
     y_min_m: float = -0.035
-    thickness_m: float = 2.0e-3          # Table 3.1 fit, bench/tune_parts.py (was 6 mm on 4 corners)
+    thickness_m: float = 2.0e-3          # Table 3.1 fit, tools/calibration/tune_parts.py (was 6 mm on 4 corners)
     z_m: float = -6.0e-3
     material: Material = ALUMINIUM
     pivot_xy_m: tuple = (0.032, 0.0)
@@ -82,8 +82,8 @@ class BasePlateParams:
     screw_points_xy_m: tuple | None = None
     screw_stiffness_n_m: float = 1.0e8
     screw_layout: str = "six"
-    screw_pair_half_spacing_m: float = 0.0204   # Table 3.1 fit, bench/tune_parts.py
-    screw_pair_inset_m: float = 0.0031          # Table 3.1 fit, bench/tune_parts.py
+    screw_pair_half_spacing_m: float = 0.0204   # Table 3.1 fit, tools/calibration/tune_parts.py
+    screw_pair_inset_m: float = 0.0031          # Table 3.1 fit, tools/calibration/tune_parts.py
     n_length: int = 20
     n_width: int = 14
     damping: RayleighDamping | None = RayleighDamping()

@@ -9,7 +9,7 @@ elements, point masses, springs, rigid links and supports, and turns them into a
    DOFs of a rigid link follow ``u_s = u_m + theta_m x (x_s - x_m)``, ``theta_s = theta_m``);
 3. drop DOFs that carry neither stiffness nor mass (e.g. ``rz`` of plate-only nodes);
 4. add proportional damping ``C = alpha M + beta K`` (dissertation eq. 2.11) through
-   :func:`hdd_sim_ros.core.structural_model.rayleigh_damping`.
+   :func:`hdd_sim_ros.core.structure.structural_model.rayleigh_damping`.
 """
 from __future__ import annotations
 
@@ -18,10 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from ..structural_model import rayleigh_damping
-from .component import Component
-from .frame_element import frame_global_matrices
-from .plate_element import plate_matrices
+from hdd_sim_ros.core.structure.structural_model import rayleigh_damping
+from hdd_sim_ros.core.structure.component import Component
+from hdd_sim_ros.core.structure.frame_element import frame_global_matrices
+from hdd_sim_ros.core.structure.plate_element import plate_matrices
 
 __all__ = ["Material", "RayleighDamping", "PartBuilder", "STEEL", "STAINLESS", "ALUMINIUM",
            "check_positive", "KINDS6", "tube_section", "rect_section",

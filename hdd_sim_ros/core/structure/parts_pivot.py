@@ -19,8 +19,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .component import Component
-from .parts_builder import (KINDS6, STEEL, Material, PartBuilder, RayleighDamping, axis_chain, axis_grid,
+from hdd_sim_ros.core.structure.component import Component
+from hdd_sim_ros.core.structure.parts_builder import (KINDS6, STEEL, Material, PartBuilder, RayleighDamping, axis_chain, axis_grid,
                             check_positive, tube_section)
 
 __all__ = ["PivotShaftParams", "PivotSleeveParams", "build_pivot_shaft", "build_pivot_sleeve"]

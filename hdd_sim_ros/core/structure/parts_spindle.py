@@ -35,8 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .component import Component
-from .parts_builder import (KINDS6, STEEL, Material, PartBuilder, RayleighDamping, axis_chain, axis_grid,
+from hdd_sim_ros.core.structure.component import Component
+from hdd_sim_ros.core.structure.parts_builder import (KINDS6, STEEL, Material, PartBuilder, RayleighDamping, axis_chain, axis_grid,
                             check_positive, tube_section)
 
 __all__ = ["HubParams", "HousingParams", "build_hub", "build_housing"]

@@ -1,0 +1,12 @@
+"""hdd_sim_ros.core.airbearing.dynamics: the slider in time and its air-bearing modes.
+
+Modules
+-------
+:mod:`.slider_dynamics`
+    The 3-DOF rigid slider on the transient air bearing (eqs. 5.20-5.22): Newmark with a
+    Newton iteration per step.
+:mod:`.modal_id`
+    Eigensystem Realization Algorithm: modes from a free response (reference 6.3).
+:mod:`.tap_test`
+    Tap a flying slider and identify its air-bearing modes.
+"""

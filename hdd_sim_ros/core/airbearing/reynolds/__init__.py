@@ -1,0 +1,15 @@
+"""hdd_sim_ros.core.airbearing.reynolds: the discretised generalized Reynolds equation.
+
+Workflow
+--------
+1. Grid the slider (:mod:`.grid`: uniform or graded nested grids) and integrate the gap over
+   the control-volume faces exactly (:mod:`.face_integrals`) into face coefficients
+   (:mod:`.face_coefficients`: H^3 and Couette sums, smooth or over a bit pattern).
+2. The disk's surface velocity over the slider (:mod:`.disk_velocity`) and the slip flow
+   factor (:mod:`.flow_factor`: continuum, first/second-order slip, Fukui-Kaneko).
+3. Residual and exact sparse Jacobian of the steady equation, Newton solve
+   (:mod:`.equation`, dissertation eq. 2.24); its squeeze term in time, BDF2
+   (:mod:`.transient`).
+4. Interfacial forces of the gap (:mod:`.interface_forces`: intermolecular, electrostatic,
+   asperity contact, eqs. 2.25-2.27).
+"""

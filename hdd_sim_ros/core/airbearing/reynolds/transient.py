@@ -1,0 +1,246 @@
+"""Time-dependent Reynolds equation: the squeeze term sigma d(PH)/dT of reference eq. 2.24.
+
+The steady solver (:mod:`.reynolds`) solves the flux balance of every control volume; a
+moving slider adds the storage of that volume, ``sigma A_cv d(P H)/dT`` with
+T = omega t and sigma = 12 mu omega L^2 / (p_a h_ref^2) (:func:`.reynolds.squeeze_storage`
+writes it for a backward-difference step). Here that step is the second-order backward
+difference (BDF2) on variable steps, implicit Euler on the first step::
+
+    d(PH)/dT ~ [c0 (PH)^{n+1} - c1 (PH)^n + c2 (PH)^{n-1}] / dT_n,
+    r = dT_n / dT_{n-1},  c0 = (1 + 2r)/(1 + r),  c1 = 1 + r,  c2 = r^2/(1 + r)
+
+(r = 1: 3/2, 2, 1/2). BDF2 is A-stable and damps the stiff pressure modes of a film with
+a high squeeze number; its phase error is O((omega dt)^2), so the step that resolves a
+vibration at frequency f within 0.1 % needs f dt < ~0.01. ``H`` is the CV average of the
+gap (``FaceCoefficients.H_cv``), so a rail edge inside a CV stores the right volume.
+
+:class:`TransientReynolds` keeps the pressure and gap of the last two committed steps; a
+caller tries an attitude for the next time (``trial``) as often as its coupling iteration
+needs, then ``commit`` s the last trial. ``sensitivities`` gives d(P)/d(attitude) of a trial
+at its time step (the squeeze term included), the Jacobian a coupled slider integrator
+needs.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hdd_sim_ros.core.airbearing.reynolds.equation import (FaceCoefficients, ReynoldsSetup, ReynoldsSolution, Storage, factor_solve, face_coefficients,
+                       residual_and_jacobian, residual_theta_derivative, solve_reynolds, squeeze_storage)
+
+TAYLOR_LIMIT = 1e-4
+"""A trial whose attitude moves the gap at the slider's ends by less than TAYLOR_LIMIT h_ref
+from the last exactly evaluated attitude takes the face coefficients from their first-order
+Taylor expansion there (relative error ~ TAYLOR_LIMIT^2): the later Newton trials of a
+dynamic step, which halves the cost of the exact face integrals per step."""
+
+LIMITER_STALL = 1e-4
+"""A Newton solve that stalls with max|dP| below this (the limiter of scheme "tvd" switching
+between iterates) is accepted; above it the step fails with a message."""
+
+CHORD_MAX_ITER = 8
+CHORD_RATE = 0.3
+"""Chord iterations (kept LU) stop and a fresh Newton solve takes over when an update is
+not at least this factor smaller than the one before (or after CHORD_MAX_ITER)."""
+
+
+def bdf2_coefficients(dt_s: float, dt_prev_s: float | None) -> tuple[float, float, float]:
+    """(c0, c1, c2) of the variable-step BDF2 formula (module docstring); implicit Euler
+    (1, 1, 0) when there is no previous step (``dt_prev_s`` None)."""
+    if dt_prev_s is None:
+        return 1.0, 1.0, 0.0
+    r = dt_s / dt_prev_s
+    return (1.0 + 2.0 * r) / (1.0 + r), 1.0 + r, r * r / (1.0 + r)
+
+
+def _cv_gap_derivative(setup: ReynoldsSetup) -> np.ndarray:
+    """(3, ny*nx) d(CV-average H)/d(fh, pitch, roll): the gap is linear in the attitude."""
+    s, g = setup.sampling, setup.sampling.grid
+    shape = (g.ny, g.nx)
+    d_fh = np.ones(shape)
+    d_pitch = np.broadcast_to(s.cv_ax.mean(axis=1)[None, :], shape)    # L - x
+    d_roll = -np.broadcast_to(s.cv_ay.mean(axis=1)[:, None], shape)    # -(y - W/2)
+    return np.stack([d_fh, d_pitch, d_roll]).reshape(3, -1) / setup.h_ref_m
+
+
+@dataclass(frozen=True)
+class _Level:
+    """A committed time level: pressure P, CV gap H (both (n,)), and the step that led to it."""
+
+    P: np.ndarray
+    H: np.ndarray
+    dt_s: float | None
+
+
+@dataclass
+class _Trial:
+    """A trial step: to ``theta`` over ``dt_s``; its face coefficients, storage (BDF2
+    leading coefficient ``c0``) and solution; ``fresh``: ``solution.lu`` is its own."""
+
+    dt_s: float
+    theta: tuple
+    coeffs: FaceCoefficients
+    storage: Storage
+    c0: float
+    solution: ReynoldsSolution
+    fresh: bool
+
+
+class TransientReynolds:
+    """Pressure of a slider whose attitude moves in time, one step at a time.
+
+    Parameters
+    ----------
+    setup : :class:`.reynolds.ReynoldsSetup` (grid, disk velocity, air, scheme)
+    omega_rad_s : the time scale of T = omega t in sigma (the disk speed; any positive
+        value gives the same pressures, it only scales T)
+    theta0 : starting attitude (fh_m, pitch_rad, roll_rad)
+    P0 : (ny*nx,) starting pressure p/p_a, e.g. the steady solution at ``theta0``; None
+        solves the steady equation there
+    tol : Newton tolerance on max|dP| of each step
+    """
+
+    def __init__(self, setup: ReynoldsSetup, omega_rad_s: float, theta0, P0=None, tol: float = 1e-10):
+        if not omega_rad_s > 0:
+            raise ValueError(f"omega_rad_s: must be > 0 (the time scale), got {omega_rad_s!r}")
+        if setup.disk_pattern is not None:
+            raise ValueError("operating.disk_pattern: the time-dependent solve does not model a "
+                             "bit-patterned disk yet (its storage term needs the moving pattern, eq. "
+                             "5.12); fly it with hdd-sim steady")
+        self.setup = setup
+        self.omega = float(omega_rad_s)
+        self.tol = float(tol)
+        self._dH = _cv_gap_derivative(setup)
+        theta0 = tuple(float(v) for v in theta0)
+        self._lu = None   # the last LU of the pressure Jacobian (chord iterations, sensitivities)
+        coeffs0 = face_coefficients(setup, *theta0)
+        if P0 is None:
+            sol = solve_reynolds(setup, coeffs0, tol=self.tol)
+            if not sol.converged:
+                raise ValueError(f"theta0: the steady Reynolds solve did not converge at {theta0}")
+            P0 = sol.P   # its LU, without the storage diagonal, would not serve the steps
+        P0 = np.array(P0, float).ravel()
+        if P0.size != setup.pattern.n:
+            raise ValueError(f"P0: size {P0.size}, need {setup.pattern.n} (= nx*ny)")
+        self.theta = theta0
+        self._levels = [_Level(P0, coeffs0.H_cv.ravel(), None)]   # newest last, at most two
+        self._trial = None
+        self._exact = None   # (theta, FaceCoefficients) of the last exact evaluation
+        self.taylor_limit = TAYLOR_LIMIT
+
+    @property
+    def P(self) -> np.ndarray:
+        """Committed pressure p/p_a (n,)."""
+        return self._levels[-1].P
+
+    def _storage(self, dt_s: float, H_new) -> tuple[Storage, float]:
+        """BDF2 storage of a step of ``dt_s`` to the CV gaps ``H_new``, and its c0."""
+        if not dt_s > 0:
+            raise ValueError(f"dt_s: the time step must be > 0 s, got {dt_s!r}")
+        last = self._levels[-1]
+        prev = self._levels[-2] if len(self._levels) == 2 else None
+        c0, c1, c2 = bdf2_coefficients(dt_s, last.dt_s if prev is not None else None)
+        history = c1 * last.P * last.H
+        if prev is not None:
+            history = history - c2 * prev.P * prev.H
+        return squeeze_storage(self.setup, H_new, history, dt_s, self.omega, c0), c0
+
+    def trial(self, dt_s: float, theta) -> ReynoldsSolution:
+        """Pressure at t + dt_s for the attitude ``theta`` there (history unchanged).
+
+        Chord iterations with the last LU first (the Jacobian moves little from one small
+        step to the next); Newton with a fresh LU when they converge slowly or not at all.
+        """
+        theta = tuple(float(v) for v in theta)
+        coeffs = self._coefficients(theta)
+        storage, c0 = self._storage(dt_s, coeffs.H_cv)
+        start = self._trial.solution.P if self._trial is not None and self._trial.dt_s == dt_s else self.P
+        sol = self._chord(coeffs, start, storage)
+        fresh = sol is None
+        if fresh:
+            sol = solve_reynolds(self.setup, coeffs, start, tol=self.tol, storage=storage)
+            if not sol.converged and sol.max_update < LIMITER_STALL:
+                # the "tvd" limiter switching between iterates stalls Newton a little above
+                # tol: the pressure is then good to that level (force error ~1e-5 relative)
+                sol = ReynoldsSolution(sol.P, sol.iterations, True, sol.max_update, sol.residual_norm, sol.lu)
+            if not sol.converged:
+                raise ValueError(f"transient Reynolds step of {dt_s:g} s to attitude {theta} did not "
+                                 f"converge (max |dP| {sol.max_update:.3g}); reduce the step")
+            self._lu = sol.lu
+        self._trial = _Trial(dt_s, theta, coeffs, storage, c0, sol, fresh)
+        return sol
+
+    def _coefficients(self, theta) -> FaceCoefficients:
+        """Face coefficients (with attitude derivatives) at ``theta``: exact, or the Taylor
+        expansion about the last exact ones when ``theta`` is that close (TAYLOR_LIMIT; the
+        CV gaps, linear in the attitude, are exact either way)."""
+        if self._exact is not None and self._exact[1].dtheta is not None and self._exact[1].strips is None:
+            theta0, c = self._exact
+            d = np.asarray(theta) - theta0
+            g = self.setup.sampling.grid
+            if (abs(d[0]) + abs(d[1]) * g.length_m + abs(d[2]) * g.width_m) < self.taylor_limit * self.setup.h_ref_m:
+                dF, dG, dkd = c.dtheta
+                H_cv = c.H_cv + (d @ self._dH).reshape(c.H_cv.shape)
+                return FaceCoefficients(c.F + d @ dF, c.G + d @ dG, c.kd + d @ dkd, H_cv, c.strips, c.dtheta)
+        c = face_coefficients(self.setup, *theta, derivatives=True)
+        self._exact = (np.asarray(theta, float), c)
+        return c
+
+    def _chord(self, coeffs, P, storage) -> ReynoldsSolution | None:
+        """Chord iterations P <- P - LU^-1 R(P) with the kept LU; None if there is none or
+        they do not contract by CHORD_RATE per iteration."""
+        if self._lu is None:
+            return None
+        previous = np.inf
+        for it in range(1, CHORD_MAX_ITER + 1):
+            R, _ = residual_and_jacobian(self.setup, coeffs, P, storage, jacobian=False)
+            dP = -self._lu.solve(R)
+            du = float(np.max(np.abs(dP)))
+            if not np.isfinite(du) or du > CHORD_RATE * previous:
+                return None
+            P = P + dP
+            if np.any(P <= 0.0):   # a stale LU sent the pressure negative: leave it to Newton
+                return None
+            if du < self.tol:
+                return ReynoldsSolution(P, it, True, du, float(np.linalg.norm(R)), self._lu)
+            previous = du
+        return None
+
+    def sensitivities(self, exact: bool = True) -> np.ndarray:
+        """(n, 3) dP/d(fh, pitch, roll) of the last trial at its step (squeeze term included).
+
+        ``exact=False`` uses the kept LU even if it was factored at an earlier trial (a
+        quasi-Newton Jacobian, cheaper); ``exact=True`` refactors then."""
+        if self._trial is None:
+            raise RuntimeError("sensitivities: no trial step yet")
+        tr = self._trial
+        dR = residual_theta_derivative(self.setup, tr.coeffs, tr.solution.P)
+        if dR is None:
+            raise ValueError("sensitivities: not available for the 'exponential' scheme")
+        # the storage a P, a = sigma A c0 H / dT, moves with H(theta)
+        dR = dR + (tr.storage.a / tr.coeffs.H_cv.ravel() * tr.solution.P)[:, None] * self._dH.T
+        dR[self.setup.pattern.boundary] = 0.0
+        if exact and not tr.fresh:
+            R, Jm = residual_and_jacobian(self.setup, tr.coeffs, tr.solution.P, tr.storage)
+            self._lu = factor_solve(Jm, R, "MMD_AT_PLUS_A")[0]
+            tr.fresh = True
+        return -self._lu.solve(dR)
+
+    def commit(self) -> None:
+        """Accept the last trial as the new time level."""
+        if self._trial is None:
+            raise RuntimeError("commit: no trial step to commit")
+        tr = self._trial
+        self._levels = [self._levels[-1], _Level(tr.solution.P, tr.coeffs.H_cv.ravel(), tr.dt_s)]
+        self.theta = tr.theta
+        self._trial = None
+
+    def step(self, dt_s: float, theta) -> np.ndarray:
+        """``trial`` then ``commit``: the pressure p/p_a (n,) at the new time."""
+        sol = self.trial(dt_s, theta)
+        self.commit()
+        return sol.P
+
+
+__all__ = ["TransientReynolds", "bdf2_coefficients"]

@@ -1,0 +1,13 @@
+"""hdd_sim_ros.core.airbearing.steady: the steady flying attitude.
+
+Modules
+-------
+:mod:`.attitude`
+    :func:`~.attitude.solve_attitude`: the (fh, pitch, roll) at which the film balances the
+    suspension's load and moments, from coarse to fine grids.
+:mod:`.coupled_newton`
+    The coupled pressure + attitude Newton of a grid level (a bordered system on the
+    Reynolds LU) and the attitude sensitivities.
+:mod:`.fly`
+    A loaded case mapped onto :func:`~.attitude.solve_attitude` (what the CLI and nodes call).
+"""

@@ -1,0 +1,52 @@
+"""Fly a slider case: map a :class:`~.slider_file.SliderCase`'s solver options onto
+:func:`~.attitude.solve_attitude` (one place for the CLI, the node and scripts)."""
+from __future__ import annotations
+
+from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
+
+DEFAULT_GRID = (129, 129)
+
+
+def fly_case(case, **options):
+    """Steady flying attitude of ``case`` (an :class:`~.attitude.AttitudeResult`).
+
+    ``case.solver`` may hold ``nx``, ``ny`` (grid nodes), ``initial_fh_m``,
+    ``initial_pitch_rad``, ``initial_roll_rad`` (starting attitude),
+    ``equilibrium_tolerance`` (relative force/moment balance), ``scheme`` (face flux:
+    ``power_law``, ``tvd``, ``exponential``) and ``grid`` (``uniform``, or ``adaptive``: nested
+    grids graded toward the pad edges found by the pressure criterion of a coarse flight;
+    use n - 1 = 64 k nodes, e.g. 193); ``options`` are passed to
+    :func:`~.attitude.solve_attitude` and win over the case's values.
+    """
+    s = dict(case.solver or {})
+    kwargs = {"grid": (int(s.get("nx", DEFAULT_GRID[0])), int(s.get("ny", DEFAULT_GRID[1]))),
+              "forces": case.forces if case.forces is not None and case.forces.any else None}
+    if "initial_fh_m" in s:
+        kwargs["initial"] = (float(s["initial_fh_m"]), float(s.get("initial_pitch_rad", 100e-6)),
+                             float(s.get("initial_roll_rad", 0.0)))
+    if "equilibrium_tolerance" in s:
+        kwargs["tol"] = float(s["equilibrium_tolerance"])
+    if "scheme" in s:
+        kwargs["scheme"] = s["scheme"]
+    if s.get("grid") == "adaptive":  # nested grids graded by the pressure criterion (grid.py)
+        kwargs["grid_options"] = {"adapt": "pressure"}
+    kwargs.update(options)
+    return solve_attitude(case.geometry, case.conditions, **kwargs)
+
+
+def load_case(slider=None, cml_dir=None, overrides=None):
+    """The SliderCase of a design YAML (``slider``) or a CML Air folder (``cml_dir``), with
+    dotted-key ``overrides`` (``{"operating.rpm": 7200}``) applied to either; ValueError
+    with a message naming the problem otherwise."""
+    from pathlib import Path
+
+    from hdd_sim_ros.core.airbearing.design.cml_import import load_cml
+    from hdd_sim_ros.core.airbearing.design.slider_file import apply_overrides, case_from_dict, case_to_dict, load_slider
+    if bool(slider) == bool(cml_dir):
+        raise ValueError("give exactly one slider design: a YAML file, or a CML folder with rail.dat and run.dat")
+    if slider:
+        return load_slider(Path(slider), overrides or None)
+    case = load_cml(Path(cml_dir))
+    if not overrides:
+        return case
+    return case_from_dict(apply_overrides(case_to_dict(case), overrides), case.source)

@@ -1,0 +1,30 @@
+"""Lockstep participants: the physics of each node behind the lockstep protocol, with no messaging of their own.
+
+Each participant wraps a core model (hdd_sim_ros.core) and declares its lockstep inputs and
+outputs; :class:`hdd_sim_ros.lockstep.participant.ParticipantRuntime` runs it over a bus.
+
+1. ``shock_generator`` (shock_source.py): a(t) of the drive's base.
+2. ``structural_integrator`` (structural.py): Newmark-beta on M, C, K with F = -M r a.
+3. ``ramp_contact_monitor`` (ramp_monitor.py): disk-ramp contact, top and bottom.
+4. ``air_bearing_solver`` (air_bearing.py): the slider's flying attitude (Reynolds equation).
+"""
+from hdd_sim_ros.participants.air_bearing import AirBearingParticipant
+from hdd_sim_ros.participants.ramp_monitor import RampParticipant
+from hdd_sim_ros.participants.shock_source import ShockParticipant
+from hdd_sim_ros.participants.structural import StructuralParticipant
+
+PARTICIPANTS = {cls.name: cls for cls in (ShockParticipant, StructuralParticipant, RampParticipant,
+                                         AirBearingParticipant)}
+"""Participant name -> participant class (one registry for launcher and nodes)."""
+
+
+def output_types(participant):
+    """(topic, message type) of a participant's outputs: its ``topics()`` if it declares them
+    (outputs that exist only once something is solved), else those of ``outputs(0)``."""
+    if hasattr(participant, "topics"):
+        return list(participant.topics())
+    return [(topic, type(msg)) for topic, msg in participant.outputs(0)]
+
+
+__all__ = ["AirBearingParticipant", "PARTICIPANTS", "RampParticipant", "ShockParticipant", "StructuralParticipant",
+           "output_types"]
