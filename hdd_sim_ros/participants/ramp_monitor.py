@@ -56,7 +56,7 @@ class RampParticipant:
         self._base_dt_ns = None
 
     def compute(self, tick, inputs):
-        disp, compliance = inputs["structural_integrator"]
+        disp, compliance = inputs["structural_integrator"][:2]
         if tick.iteration == 0:
             self._applied = 0.0
         if self.contact.impulsive:

@@ -24,6 +24,7 @@ limiter's remaining clearance g0 - s in m). Runs without it are unchanged.
 takes seconds to reduce; the launcher constructs every participant once just to check the
 scenario), so the clock's ``step_timeout_s`` must cover that build unless it is cached.
 """
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,7 @@ import yaml
 from sensor_msgs.msg import JointState
 
 from hdd_sim_ros.core.coupled import drive_plant
+from hdd_sim_ros.core.coupled.interface import GapCoupling, InterfaceStep
 from hdd_sim_ros.participants import drive_outputs
 from hdd_sim_ros.core.structure import lumped_model
 from hdd_sim_ros.core.integrate import newmark
@@ -39,9 +41,16 @@ from hdd_sim_ros.core.structure.drive import MODELS as DRIVE_MODELS
 from hdd_sim_ros.lockstep.participant import Result
 from hdd_sim_ros.lockstep.protocol import stamp
 from hdd_sim_ros.scenario import Field, Schema, ScenarioError
-from hdd_sim_ros.units import ns_to_s
+from hdd_sim_ros.participants.air_bearing import film_sample
+from hdd_sim_ros.units import M_PER_NM, RAD_PER_URAD, ns_to_s
 
 MODEL_SOURCES = ("lumped", "npz", "matrix_market", "drive")
+AIR_BEARING_COUPLINGS = ("none", "coupled")
+GAP_FIELDS = ("gap_fh_m", "gap_pitch_rad", "gap_roll_rad", "gap_fh_rate_m_s", "gap_pitch_rate_rad_s",
+              "gap_roll_rate_rad_s", "coupling_residual")
+"""The coupled structure's extra lockstep fields: the change of the gap coordinates from the
+steady flight (slider minus disk under it), their rates, and the interface residual in
+units of the tolerance (the film answers the first three)."""
 
 SCHEMA = Schema("structural_integrator", (
     Field("model", "str", "lumped", choices=MODEL_SOURCES),
@@ -58,18 +67,30 @@ SCHEMA = Schema("structural_integrator", (
     Field("gamma", "float", 0.5),
     Field("output_dofs", "list_str", [], doc="DOF names to publish; empty = all"),
     Field("contact_dof", "str", "", doc="disk DOF at the ramp (drive: disk_at_ramp); empty = no ramp coupling"),
+    Field("air_bearing", "str", "none", choices=AIR_BEARING_COUPLINGS,
+          doc="none: the structure's own air bearing (the lumped model's film spring, a drive's linear "
+              "stand-in); coupled: the air_bearing_solver's film, two-way, every step (reference Fig. 2.16)"),
+    Field("coupling_tolerance_nm", "float", 0.002, minimum=0.0, exclusive_minimum=True,
+          doc="a coupled step is converged when the structure's answer to the film's load moves fh by less"),
+    Field("coupling_tolerance_urad", "float", 0.002, minimum=0.0, exclusive_minimum=True,
+          doc="... and pitch and roll by less than this"),
 ), open_prefixes=("lumped.", "drive."))
+
+
+def lumped_params(cfg):
+    """The LumpedDriveParams of a checked section's ``lumped.<field>`` overrides."""
+    overrides = {k.removeprefix("lumped."): v for k, v in cfg.items() if k.startswith("lumped.")}
+    valid = lumped_model.LumpedDriveParams.__dataclass_fields__
+    unknown = sorted(set(overrides) - set(valid))
+    if unknown:
+        raise ScenarioError(f"structural_integrator.lumped.{unknown[0]}: unknown; valid: {', '.join(valid)}")
+    return lumped_model.LumpedDriveParams(**{k: float(v) for k, v in overrides.items()})
 
 
 def load_model(cfg):
     """The StructuralModel a checked ``structural_integrator`` section asks for (not ``drive``)."""
     if cfg["model"] == "lumped":
-        overrides = {k.removeprefix("lumped."): v for k, v in cfg.items() if k.startswith("lumped.")}
-        valid = lumped_model.LumpedDriveParams.__dataclass_fields__
-        unknown = sorted(set(overrides) - set(valid))
-        if unknown:
-            raise ScenarioError(f"structural_integrator.lumped.{unknown[0]}: unknown; valid: {', '.join(valid)}")
-        return lumped_model.build_lumped_model(lumped_model.LumpedDriveParams(**{k: float(v) for k, v in overrides.items()}))
+        return lumped_model.build_lumped_model(lumped_params(cfg))
     path = Path(cfg["model_path"])
     if not cfg["model_path"]:
         raise ScenarioError(f"structural_integrator.model_path: required when model is {cfg['model']!r}")
@@ -95,6 +116,8 @@ class StructuralParticipant:
         self.state = self._trial = None
         self.hga = self._hga_trial = self._hga_state = None
         self.dimple_params = None
+        self.coupled = cfg["air_bearing"] == "coupled"
+        self.coupling = None
         stray = sorted(k for k in cfg if k.startswith("drive."))
         if cfg["model"] != "drive" and stray:
             raise ScenarioError(f"structural_integrator.{stray[0]}: drive overrides need model: drive "
@@ -106,6 +129,13 @@ class StructuralParticipant:
         self.inputs = {"shock_generator": False}
         if self.wants_contact:
             self.inputs["ramp_contact_monitor"] = True
+        self._iface = self._film = self._film_trial = None
+        if self.coupled:
+            self.inputs["air_bearing_solver"] = True
+            self.fields = StructuralParticipant.fields + GAP_FIELDS
+            self.tolerance = np.array([cfg["coupling_tolerance_nm"] * M_PER_NM,
+                                       cfg["coupling_tolerance_urad"] * RAD_PER_URAD,
+                                       cfg["coupling_tolerance_urad"] * RAD_PER_URAD])
 
     # --- set-up -----------------------------------------------------------------------
     def _init_matrices(self, cfg):
@@ -117,6 +147,24 @@ class StructuralParticipant:
         self.wants_contact = self.contact is not None
         self._start(self.model.M, self.model.C, self.model.K, self.model.r, ())
         self._observe = lambda x: x[self.out_index]
+        if cfg["air_bearing"] == "coupled":
+            self._couple_lumped(cfg)
+
+    def _couple_lumped(self, cfg):
+        """The film between ``slider`` and ``disk_at_slider`` replaces the lumped film spring:
+        fh changes by u_disk - u_slider (+z from the head toward the disk), no rotations."""
+        if cfg["model"] != "lumped":
+            raise ScenarioError("structural_integrator.air_bearing: coupled needs model lumped or drive "
+                                f"(exported matrices have no slider-disk gap rows), got model {cfg['model']!r}")
+        if "lumped.air_bearing_stiffness_n_m" in cfg:
+            raise ScenarioError("structural_integrator.lumped.air_bearing_stiffness_n_m: the coupled film "
+                                "replaces the lumped film spring; remove the setting")
+        self.model = lumped_model.build_lumped_model(dataclasses.replace(lumped_params(cfg),
+                                                                         air_bearing_stiffness_n_m=0.0))
+        self._start(self.model.M, self.model.C, self.model.K, self.model.r, ())
+        rows = np.zeros((1, len(self.model.dof_names)))
+        rows[0, self.model.index("disk_at_slider")], rows[0, self.model.index("slider")] = 1.0, -1.0
+        self.coupling = GapCoupling(rows, (0,), np.zeros(3), np.zeros(3))
 
     def _init_drive(self, cfg):
         self.spec = drive_outputs.load_drive_spec(cfg)
@@ -148,7 +196,11 @@ class StructuralParticipant:
             return
         self.spec = drive_plant.resolve_spec(self.spec)   # flies an air_bearing.slider design
         self.dimple_params = self.spec.config.dimple_params()
+        if self.coupled:   # the coupled film takes the place of the linear stand-in
+            self.spec = drive_plant.without_stand_in(self.spec)
         plant = self.plant = drive_plant.build_plant(self.spec, self.cache_dir)
+        if self.coupled:
+            self.coupling = GapCoupling(plant.slider_gap_rows, (0, 1, 2), np.zeros(3), np.zeros(3))
         self.contact = plant.ramp_dof if self.wants_contact else None
         rows = plant.rows[self._pick]
         self._observe = lambda x: rows @ x
@@ -179,20 +231,46 @@ class StructuralParticipant:
             self.build()
         F = -self.Mr * inputs["shock_generator"][0]
         ramp = inputs.get("ramp_contact_monitor")
-        if self.contact is None:
-            self._trial = self._step(tick.dt_ns, F)
-            return Result((0.0, 0.0))
-        force, impulsive = (ramp[0], bool(ramp[1])) if ramp else (0.0, False)
-        if impulsive:
-            f_imp = np.zeros_like(F)
-            f_imp[self.contact] = force
-            self._trial = self._step(tick.dt_ns, F, f_imp)
+        f_imp = None
+        if self.contact is not None:
+            force, impulsive = (ramp[0], bool(ramp[1])) if ramp else (0.0, False)
+            if impulsive:
+                f_imp = np.zeros_like(F)
+                f_imp[self.contact] = force
+            else:
+                F = F.copy()
+                F[self.contact] += force
+        final, extra = True, ()
+        if self.coupled:
+            final, extra = self._coupled_step(tick, inputs.get("air_bearing_solver"), F, f_imp)
         else:
-            F = F.copy()
-            F[self.contact] += force
-            self._trial = self._step(tick.dt_ns, F)
+            self._trial = self._step(tick.dt_ns, F, f_imp)
+        if self.contact is None:
+            return Result((0.0, 0.0, *extra), final=final)
         compliance = self.solver.compliance(tick.dt_ns, [self.contact], t_s=ns_to_s(tick.t_ns))[0, 0]
-        return Result((self._trial.u[self.contact], compliance))
+        return Result((self._trial.u[self.contact], compliance, *extra), final=final)
+
+    def _coupled_step(self, tick, film, F, f_imp):
+        """One iteration of the interface Newton (core/coupled/interface.py): iteration 0
+        predicts from the film of the last step, every later one corrects with the film's
+        answer (``film``: its data of the previous iteration). -> (final, extra fields)."""
+        def respond(Q):
+            state = self._step(tick.dt_ns, F + self.coupling.load(Q), f_imp)
+            return self.coupling.theta(state.u), (state, self._hga_trial)
+
+        if tick.iteration == 0 or self._iface is None:
+            self._iface = InterfaceStep(self.coupling, respond, self._film, self.tolerance)
+            theta, final = self._iface.predict(), False
+        else:
+            if film is None:
+                raise RuntimeError("the coupled structure needs the air_bearing_solver's data every iteration")
+            self._film_trial = film_sample(film)
+            self._iface.respond = respond   # this iteration's other loads (the ramp's force)
+            theta, final = self._iface.correct(self._film_trial)
+        self._trial, self._hga_trial = self._iface.result
+        rate = self.coupling.rate(self._trial.v)
+        residual = self._iface.residual if np.isfinite(self._iface.residual) else -1.0
+        return final, (*theta, *rate, residual)
 
     def _step(self, dt_ns, F, f_imp=None):
         """One Newmark step; with the dimple contact, the exact contact step on top of it
@@ -206,6 +284,9 @@ class StructuralParticipant:
     def commit(self):
         self.state = self._trial
         self._hga_state = self._hga_trial
+        if self.coupled:
+            self._film = self._film_trial
+            self._iface = None
 
     def outputs(self, t_ns):
         msg = JointState()

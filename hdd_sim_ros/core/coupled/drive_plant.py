@@ -53,7 +53,7 @@ from hdd_sim_ros.core.structure.disk import mesh_of
 
 LOG = logging.getLogger(__name__)
 
-__all__ = ["OUTPUT_NAMES", "CONTACT_POINTS", "DriveSpec", "DrivePlant", "build_plant", "resolve_spec", "default_cache_dir"]
+__all__ = ["OUTPUT_NAMES", "CONTACT_POINTS", "DriveSpec", "DrivePlant", "build_plant", "resolve_spec", "without_stand_in", "default_cache_dir"]
 
 OUTPUT_NAMES = ("disk_at_slider_w", "disk_at_slider_slope", "disk_at_ramp_w", "disk_at_ramp_slope",
                 "slider_uz", "slider_rx", "slider_ry")
@@ -97,6 +97,10 @@ class DrivePlant:
     gap_rows : (3, n) csr_matrix or None
         Changes of the air bearing's (fh, pitch, roll) that the disk's motion alone causes
         under a still slider (:meth:`~hdd_sim_ros.core.structure.drive.DriveModel.disk_gap_rows`).
+    slider_gap_rows : (3, n) csr_matrix or None
+        Changes of (fh, pitch, roll) from the slider's and the disk's motion together
+        (:meth:`~hdd_sim_ros.core.structure.drive.DriveModel.air_bearing_rows`): the gap
+        coordinates of the two-way coupled film.
     """
 
     M: sp.csr_matrix
@@ -111,6 +115,7 @@ class DrivePlant:
     slider_xyz_m: np.ndarray
     dimple_dofs: tuple = ()
     gap_rows: sp.csr_matrix = None
+    slider_gap_rows: sp.csr_matrix = None
 
 
 def default_cache_dir() -> Path:
@@ -166,18 +171,18 @@ def _assemble_plant(spec: DriveSpec) -> DrivePlant:
     cfg = spec.config
     haa = cfg.haa_params()
     gap_rows = dm.disk_gap_rows(haa.e_s, haa.slider_length_m)
+    T = dm.air_bearing_rows(haa.e_s, haa.slider_length_m)
     if cfg.air_bearing is not None:
-        T = dm.air_bearing_rows(haa.e_s, haa.slider_length_m)
         K_ab, C_ab = air_bearing_matrices(T, cfg.air_bearing.stiffness, cfg.air_bearing.damping, haa.slider_length_m)
         K, C = K + K_ab, C + C_ab
     dimple = dm.dimple_dofs() if cfg.dimple_contact else ()
     return DrivePlant(_canonical(model.M), _canonical(C), _canonical(K),
                       np.array(model.r, dtype=float), tuple(system.varying), tuple(model.dof_names),
                       _canonical(rows), int(nz[0]), 2 * np.pi * j / nt, np.array(dm.slider_xyz_m, dtype=float),
-                      tuple(int(i) for i in dimple), _canonical(gap_rows))
+                      tuple(int(i) for i in dimple), _canonical(gap_rows), _canonical(T))
 
 
-_MATS = ("M", "C", "K", "rows", "gap_rows")
+_MATS = ("M", "C", "K", "rows", "gap_rows", "slider_gap_rows")
 CACHE_ENTRIES = 24
 """Newest cache files kept per folder (a full default model is ~1.3 MB)."""
 
@@ -208,7 +213,21 @@ def _load(path: Path) -> DrivePlant:
         dimple = tuple(int(i) for i in data["dimple_dofs"]) if "dimple_dofs" in data.files else ()
         return DrivePlant(mats["M"], mats["C"], mats["K"], data["r"], (), tuple(str(s) for s in data["dof_names"]),
                           mats["rows"], int(data["ramp_dof"]), float(data["ramp_node_angle_rad"]),
-                          data["slider_xyz_m"], dimple, mats["gap_rows"])
+                          data["slider_xyz_m"], dimple, mats["gap_rows"], mats["slider_gap_rows"])
+
+
+def without_stand_in(spec: DriveSpec) -> DriveSpec:
+    """``spec`` without the linear air-bearing stand-in in K and C (the two-way coupled film
+    takes its place); the dimple keeps the preload the stand-in gave it."""
+    config = spec.config
+    if config.air_bearing is None:
+        return spec
+    raw = {k: v for k, v in config.raw.items() if k != "air_bearing"}
+    dimple = config.dimple
+    if dimple is not None and dimple.preload_n is None:
+        dimple = dataclasses.replace(dimple, preload_n=config.air_bearing.preload_n)
+        raw["dimple"] = {**raw["dimple"], "preload_n": dimple.preload_n}
+    return dataclasses.replace(spec, config=dataclasses.replace(config, air_bearing=None, dimple=dimple, raw=raw))
 
 
 def resolve_spec(spec: DriveSpec) -> DriveSpec:

@@ -169,6 +169,10 @@ class LumpedDriveParams:
             elif f.name.startswith("damping_ratio"):
                 if value < 0.0:
                     raise ValueError(f"LumpedDriveParams.{f.name} = {value} must be >= 0 (a damping ratio)")
+            elif f.name == "air_bearing_stiffness_n_m":
+                if value < 0.0:
+                    raise ValueError(f"LumpedDriveParams.air_bearing_stiffness_n_m = {value} must be >= 0 "
+                                     "(0: no film spring, the film coupled from outside)")
             elif value <= 0.0:
                 raise ValueError(f"LumpedDriveParams.{f.name} = {value} must be > 0 (a physical mass, stiffness, "
                                  "size, density or frequency)")
