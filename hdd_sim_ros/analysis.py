@@ -66,6 +66,8 @@ def _select_topics(topics: dict[str, str], namespace: str | None, bag) -> dict[s
             and (prefix is None or name.startswith(prefix + "/")
                  or (role == "clock" and name == "/clock"))
         ]
+        if role == "clearance":   # the coupled film's clearance point is read by interface_analysis
+            found = [name for name in found if not name.endswith("/air_bearing/clearance")]
         typed = [name for name in found if topics[name] == msgtype]
         for name in sorted(set(found) - set(typed)):
             LOG.warning("bag %s: topic %s has type %s, expected %s for %s; ignored",
@@ -240,6 +242,9 @@ def summarize(bag_path, *, namespace: str | None = None) -> dict:
           iterations per step (max iteration index + 1 over the ticks of a step),
           "steps": steps seen, "reports": lockstep report messages.
         - ``min_clearance_m``, ``min_clearance_time_s`` (when a clearance topic exists).
+        - ``interface`` (a two-way coupled film): minimum clearance, where and when, net film
+          force range, dimple separation, failure and its mechanism
+          (:func:`hdd_sim_ros.interface_analysis.interface_summary`).
 
     Raises
     ------
@@ -317,6 +322,10 @@ def summarize(bag_path, *, namespace: str | None = None) -> dict:
     if clearances:
         best = min(((float(v.min()), float(t[int(np.argmin(v))])) for t, v in clearances))
         summary["min_clearance_m"], summary["min_clearance_time_s"] = best
+    from hdd_sim_ros.interface_analysis import interface_summary
+    interface = interface_summary(bag_path, namespace=namespace)
+    if interface is not None:
+        summary["interface"] = interface
     return summary
 
 

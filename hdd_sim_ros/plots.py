@@ -66,7 +66,9 @@ def write_plots(source, out_dir, *, namespace: str | None = None) -> list[Path]:
         The files written, among: ``structure_displacement.png`` (um vs ms),
         ``structure_rotation.png`` (slopes and rotations, urad vs ms),
         ``ramp.png`` (ramp displacement in um and contact force in N vs ms),
-        ``shock_acceleration.png`` (G vs ms), ``clearance.png`` (nm vs ms).
+        ``shock_acceleration.png`` (G vs ms), ``clearance.png`` (nm vs ms), and for a
+        coupled film ``interface.png`` and ``pitch_spectrum.png``
+        (:func:`hdd_sim_ros.interface_analysis.write_interface_plots`).
         Groups without data are skipped.
     """
     out = Path(out_dir)
@@ -109,6 +111,11 @@ def write_plots(source, out_dir, *, namespace: str | None = None) -> list[Path]:
         fig, (ax,) = _new_figure()
         _lines(ax, groups["clearance"], M_PER_NM, "Head-disk clearance", "clearance [nm]")
         written.append(_save(fig, out / "clearance.png"))
+
+    if isinstance(source, (str, Path)) or (isinstance(source, dict) and "bag" in source and "topics" in source):
+        from hdd_sim_ros.interface_analysis import write_interface_plots
+        written += write_interface_plots(source if isinstance(source, (str, Path)) else source["bag"], out,
+                                         namespace=namespace)
 
     if not written:
         LOG.warning("no plottable data in %s", source if not isinstance(source, dict) else

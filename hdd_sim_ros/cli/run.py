@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 from hdd_sim_ros import launcher
+from hdd_sim_ros.interface_analysis import interface_lines
 from hdd_sim_ros import scenario as scn
 
 
@@ -51,6 +52,8 @@ def main(args):
         summary = summarize(bag / "bag")
         out["peaks"] = summary["peaks"]
         out["peaks_rad"] = summary["peaks_rad"]
+        if "interface" in summary:
+            out["interface"] = summary["interface"]
         if args.plots is not None:
             from hdd_sim_ros.plots import write_plots
             out["plots"] = [str(p) for p in write_plots(bag / "bag", Path(args.plots or bag))]
@@ -65,4 +68,6 @@ def main(args):
             print(f"  peak |{dof}| = {peak * 1e6:.4f} um")
         for dof, peak in out["peaks_rad"].items():
             print(f"  peak |{dof}| = {peak * 1e6:.4f} urad")
+        if "interface" in out:
+            print(interface_lines(out["interface"]))
     return 0 if result.ok else (result.exit_code or 1)
