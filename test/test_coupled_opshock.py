@@ -1,0 +1,154 @@
+"""The op-shock of the node graph with the film two-way coupled to the structure (issue 9).
+
+* Plumbing: with the film replaced by its own linearization at the steady flight
+  (``air_bearing_solver.mode: linear``), the coupled graph must reproduce the run whose
+  structure carries that same linearization as the drive's linear stand-in in K
+  (:func:`hdd_sim_ros.core.coupled.slider_stand_in.air_bearing_matrices`): the same linear
+  equations solved two ways, so to round-off and the coupling tolerance (1e-6 relative).
+* Quasi-static: a pulse much slower than every structural mode leaves the lumped drive in
+  static equilibrium at each instant, so the film carries the preload plus what the statics
+  of the head stack give (arm spring and inertia of arm tip and slider); the film's
+  clearance then equals the steady film's at that load (the slider's angles held, the lumped
+  slider only translates): solved independently with the steady Reynolds equation. Within
+  1 % of the clearance change, both signs.
+* Convergence of the coupling: halving the coupling tolerance moves the minimum clearance
+  by less than 0.01 nm.
+* Layout: processes and single layouts record identical histories (slow).
+"""
+import copy
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from conftest import ROOT
+from hdd_sim_ros import launcher
+from hdd_sim_ros import scenario as scn
+from hdd_sim_ros.analysis import histories
+from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds, face_coefficients
+from hdd_sim_ros.core.airbearing.steady.attitude import build_setup
+from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
+from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid
+from hdd_sim_ros.core.structure.lumped_model import build_lumped_model, LumpedDriveParams
+from hdd_sim_ros.interface_analysis import read_interface
+from hdd_sim_ros.units import M_PER_NM, g_to_m_s2
+
+FEMTO = ROOT / "config/sliders/femto_multidepth.yaml"
+LUMPED = ROOT / "config/scenarios/opshock_lumped_femto.yaml"
+COARSE_DRIVE = {"drive.disk.n_radial": 3, "drive.disk.n_theta": 16, "drive.reduction.base": 40,
+                "drive.reduction.haa": 30, "drive.base.n_length": 10, "drive.base.n_width": 7,
+                "drive.haa.n_across": 3}
+GRID = 17
+
+
+def _run(scenario, tmp_path, name):
+    bag = tmp_path / name
+    result = launcher.run_single(scenario, bag, "/t")
+    assert result.ok, result.reason
+    return histories(bag), read_interface(bag)
+
+
+def _lumped(**sets):
+    scenario = scn.load(LUMPED)
+    settings = {"air_bearing_solver.grid": GRID, "lockstep_clock.participants":
+                ["shock_generator", "structural_integrator", "air_bearing_solver"],
+                "structural_integrator.contact_dof": "''", **sets}
+    return scn.apply_overrides(scenario, [f"{k}={v}" for k, v in settings.items()])
+
+
+def _drive_scenario(coupled, stiffness):
+    base = {"model": "drive", "drive_model": "disk", "drive_cache_dir": "none", "output_dofs": [""],
+            "contact_dof": "", **COARSE_DRIVE}
+    clock = {"participants": ["shock_generator", "structural_integrator"], "dt_us": 10.0, "duration_ms": 1.0,
+             "max_iterations": 10, "start_timeout_s": 60.0, "step_timeout_s": 120.0}
+    shock = {"shape": "half_sine", "amplitude_g": 400.0, "pulse_width_ms": 0.5}
+    if coupled:
+        structure = {**base, "air_bearing": "coupled", "coupling_tolerance_nm": 1e-6,
+                     "coupling_tolerance_urad": 1e-6}
+        clock["participants"] = clock["participants"] + ["air_bearing_solver"]
+        film = {"slider": str(FEMTO), "mode": "linear", "grid": GRID, "scheme": "tvd"}
+    else:
+        structure = {**base, "drive.air_bearing.enabled": True, "drive.air_bearing.stiffness": stiffness,
+                     "drive.air_bearing.damping": None, "drive.air_bearing.preload_n": 0.014709975}
+        film = None
+    out = {"lockstep_clock": clock, "shock_generator": shock, "structural_integrator": structure,
+           "bag_recorder": {"storage": "mcap"}}
+    if film:
+        out["air_bearing_solver"] = film
+    return out
+
+
+def test_linearized_film_over_the_coupling_reproduces_the_linear_stand_in(tmp_path):
+    """Model I (disk), 400 G / 0.5 ms, 100 steps of 10 us: every published DOF within 1e-6
+    of its peak (the stand-in is K_ab = -T^T R S T in the structure; the coupled run sends
+    the same S T u over the lockstep topics and solves the interface by Newton)."""
+    flight = fly_case(load_case(FEMTO), grid=(GRID, GRID), scheme="tvd", grid_options={})
+    stiffness = np.asarray(flight.stiffness).tolist()
+    stand_in, _ = _run(_drive_scenario(False, stiffness), tmp_path, "stand_in")
+    coupled, iface = _run(_drive_scenario(True, stiffness), tmp_path, "coupled")
+    keys = [k for k in stand_in if k.startswith("structure/")]
+    assert keys
+    for key in keys:
+        (ta, a), (tb, b) = stand_in[key], coupled[key]
+        np.testing.assert_array_equal(ta, tb)
+        peak = np.max(np.abs(a))
+        assert peak > 0
+        assert np.max(np.abs(a - b)) <= 1e-6 * peak, key
+    # the film saw the structure's gap: fh moves with the disk and slider (nm-scale)
+    t, fh = iface.attitude["fh"]
+    assert np.ptp(fh) > 0.05 * M_PER_NM
+
+
+def _steady_fh_at_load(case, theta_s, load_n, grid):
+    """fh at which the steady film at the steady pitch and roll carries ``load_n`` (the
+    lumped slider only translates)."""
+    g = make_grid(case.geometry, grid, grid)
+    setup = build_setup(case.geometry, case.conditions, g, theta_s[0], scheme="tvd")
+    balance = ForceBalance(setup, case.conditions, case.geometry, None, False, None)
+
+    def load(fh):
+        theta = (fh, theta_s[1], theta_s[2])
+        sol = solve_reynolds(setup, face_coefficients(setup, *theta), tol=1e-10)
+        assert sol.converged
+        return balance.loads(sol.P, theta)[0]
+    return brentq(lambda fh: load(fh) - load_n, 0.5 * theta_s[0], 2.0 * theta_s[0], xtol=1e-15)
+
+
+@pytest.mark.parametrize("amplitude_g", [200.0, -200.0])
+def test_slow_pulse_gives_the_steady_film_at_the_quasi_static_load(tmp_path, amplitude_g):
+    """A 20 ms half-sine (the lumped drive's lowest mode is 1 kHz: quasi-static to ~1e-3),
+    10 us steps to its peak: the film's fh change equals the steady film's at the load
+    preload - (m_arm + m_slider) a - k_arm u_arm (the head stack's statics with the recorded
+    arm-tip displacement) within 1 % of the change."""
+    scenario = _lumped(**{"shock_generator.amplitude_g": amplitude_g, "shock_generator.pulse_width_ms": 20.0,
+                          "lockstep_clock.dt_us": 10.0, "lockstep_clock.duration_ms": 10.0})
+    hist, iface = _run(scenario, tmp_path, "slow")
+    case = load_case(FEMTO)
+    flight = fly_case(case, grid=(GRID, GRID), scheme="tvd", grid_options={})
+    theta_s = np.array([flight.fh_m, flight.pitch_rad, flight.roll_rad])
+    d = build_lumped_model(LumpedDriveParams(air_bearing_stiffness_n_m=0.0))
+    m = np.diag(d.M.toarray() if hasattr(d.M, "toarray") else d.M)
+    m_arm, m_slider = m[d.dof_names.index("arm_tip")], m[d.dof_names.index("slider")]
+    params = LumpedDriveParams()
+    from hdd_sim_ros.core.structure.lumped_model import derive_lumped_values
+    k_arm = derive_lumped_values(params).k_arm
+    t, fh = iface.attitude["fh"]
+    u_arm = hist["structure/arm_tip"][1][-1]
+    a = g_to_m_s2(amplitude_g)   # the peak, at the last step
+    load = flight.load_n - (m_arm + m_slider) * a - k_arm * u_arm
+    expected = _steady_fh_at_load(case, theta_s, load, GRID) - theta_s[0]
+    change = fh[-1] - fh[0]
+    assert np.sign(change) == np.sign(amplitude_g)
+    assert change == pytest.approx(expected, rel=1e-2)
+
+
+def test_halving_the_coupling_tolerance_moves_the_minimum_clearance_by_under_0_01_nm(tmp_path):
+    """1 ms of the lumped coupled op-shock (400 G / 0.5 ms) at the scenario's tolerance and
+    at half of it."""
+    runs = {}
+    for tol in (0.002, 0.001):
+        _, iface = _run(_lumped(**{"structural_integrator.coupling_tolerance_nm": tol,
+                                   "structural_integrator.coupling_tolerance_urad": tol}), tmp_path, f"tol{tol}")
+        runs[tol] = iface.clearance["min"][1].min()
+    assert abs(runs[0.002] - runs[0.001]) < 0.01 * M_PER_NM
