@@ -152,3 +152,29 @@ def test_halving_the_coupling_tolerance_moves_the_minimum_clearance_by_under_0_0
                                    "structural_integrator.coupling_tolerance_urad": tol}), tmp_path, f"tol{tol}")
         runs[tol] = iface.clearance["min"][1].min()
     assert abs(runs[0.002] - runs[0.001]) < 0.01 * M_PER_NM
+
+
+def test_processes_and_single_layouts_record_identical_coupled_histories(tmp_path):
+    """The lumped coupled op-shock (33 x 33 film, ramps on) for 0.1 ms in both layouts: every
+    recorded history bit for bit, and the coupling took the same iterations."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import cli_env
+    out = {}
+    for layout in ("single", "processes"):
+        bag = tmp_path / layout
+        proc = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "run", LUMPED, "--layout", layout,
+                               "--bag", bag, "--json", "--set", "lockstep_clock.duration_ms=0.1"], cwd=ROOT,
+                              env=cli_env(), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        out[layout] = json.loads(proc.stdout.strip().splitlines()[-1])
+    single, processes = histories(out["single"]["bag"]), histories(out["processes"]["bag"])
+    assert set(single) == set(processes)
+    for key in single:
+        np.testing.assert_array_equal(single[key][1], processes[key][1], err_msg=key)
+    a, b = read_interface(out["single"]["bag"]), read_interface(out["processes"]["bag"])
+    for name in ("min", "x", "y"):
+        np.testing.assert_array_equal(a.clearance[name][1], b.clearance[name][1])
+    assert out["single"]["interface"] == out["processes"]["interface"]
