@@ -1,136 +1,108 @@
-"""Op-shock of a flying slider on the nonlinear air bearing (flexible disk, rigid arm, one-way coupled).
+"""Op-shock of a slider in a drive: the coupled node graph, set up from a few flags.
 
-    hdd-sim opshock config/sliders/femto_multidepth.yaml --amplitude-g 400 --pulse-ms 0.5
-        [--disk lumped|drive|rigid] [--drive config/drives/drive_2p5in.yaml --drive-model disk]
-        [--grid 33] [--dt-us 0.2] [--json] [--plots DIR]
-    hdd-sim opshock SLIDER --critical --pulse-ms 0.2 0.5 1.0 [--negative] [--high-g 2000]
+    hdd-sim opshock config/sliders/femto_multidepth.yaml --amplitude-g 400 --pulse-ms 2
+        [--negative] [--drive-model disk|disk_support|actuator|full|lumped]
+        [--drive config/drives/drive_2p5in.yaml] [--ramps none|rigid|deformable] [--grid 33]
+        [--dt-us 1] [--settle 0.5] [--layout single|processes] [--bag DIR] [--json] [--plots [DIR]]
+        [--set NODE.PARAM=VALUE ...]
+    hdd-sim opshock --cml config/cml_cases/tfc3 ...
 
-The slider hangs from a rigid arm; the drive's base takes a half-sine shock (positive: the
-disk moves toward the slider and the slider is pulled away); the disk under the slider moves
-as the lumped drive's disk does (or not at all: --disk rigid). Reports the minimum clearance
-and when, and whether the interface fails (clearance <= --failure-nm, default 0); with
---critical, the smallest failing amplitude per pulse width (bisection to --tolerance-g).
-Physics: hdd_sim_ros/core/coupled/op_shock.py (what the one-way coupling leaves out).
+A front end to ``hdd-sim run`` (one op-shock implementation: the graph): it fills
+config/scenarios/opshock_femto.yaml with the slider design, the drive model, the half-sine
+(positive: the disk moves toward the slider) and the film grid, then runs it exactly as
+``hdd-sim run`` does (default layout single) and prints its result, the interface's minimum
+clearance, where and when, and the failure and its mechanism (head-slap or crush) if the
+clearance reaches 0. ``--set`` passes any other scenario value (e.g.
+``--set air_bearing_solver.glide_height_nm=2``). Physics: core/coupled/interface.py and
+core/airbearing/dynamics/film.py (the two-way coupling of reference Fig. 2.16).
 """
-import json
+import argparse
 import sys
+import tempfile
+from pathlib import Path
 
-import numpy as np
-
+from hdd_sim_ros import scenario as scn
+from hdd_sim_ros.cli import run
 from hdd_sim_ros.cli.arg_types import grid_nodes, non_negative_float, positive_float
-from hdd_sim_ros.cli.steady import add_arguments as add_slider_arguments, load_case
-from hdd_sim_ros.units import M_PER_NM, S_PER_MS, S_PER_US, g_to_m_s2
+
+TEMPLATE = Path(__file__).resolve().parents[2] / "config" / "scenarios" / "opshock_femto.yaml"
+DRIVE_MODELS = ("disk", "disk_support", "actuator", "full", "lumped")
+RAMPS = ("none", "rigid", "deformable")
 
 
 def add_arguments(parser):
-    add_slider_arguments(parser, plots_help="write clearance.png (or critical_shock.png with --critical) into DIR")
+    parser.add_argument("slider", nargs="?", help="slider design YAML (see config/sliders/README.md)")
+    parser.add_argument("--cml", metavar="DIR", help="a CML Air design: a folder with rail.dat and run.dat")
     parser.add_argument("--amplitude-g", type=positive_float, default=400.0, help="shock amplitude in G (default 400)")
-    parser.add_argument("--pulse-ms", type=positive_float, nargs="+", default=[0.5], help="half-sine width(s) in ms")
-    parser.add_argument("--negative", action="store_true", help="negative shocks (the disk moves away)")
-    parser.add_argument("--disk", choices=("lumped", "drive", "rigid"), default="lumped",
-                        help="disk motion: the lumped drive's (default), a finite-element drive model's "
-                             "(--drive, --drive-model; w and both slopes), or none")
-    parser.add_argument("--drive", default="config/drives/drive_2p5in.yaml", help="drive YAML for --disk drive")
-    parser.add_argument("--drive-model", default="disk", help="drive model for --disk drive: disk (I), "
-                        "disk_support (II), actuator (III), full (IV); default disk")
-    parser.add_argument("--grid", type=grid_nodes, default=33, metavar="N", help="N x N uniform grid (default 33)")
-    parser.add_argument("--dt-us", type=positive_float, default=0.2, help="time step in us (default 0.2)")
+    parser.add_argument("--pulse-ms", type=positive_float, default=2.0, help="half-sine width in ms (default 2)")
+    parser.add_argument("--negative", action="store_true", help="a negative shock (the disk moves away)")
+    parser.add_argument("--drive-model", choices=DRIVE_MODELS, default="full",
+                        help="I disk, II disk_support, III actuator, IV full (reference 3.3.1; default), or the "
+                             "lumped drive")
+    parser.add_argument("--drive", default=None, help="drive YAML (default config/drives/drive_2p5in.yaml)")
+    parser.add_argument("--ramps", choices=RAMPS, default="deformable", help="top and bottom ramp model (default "
+                        "deformable)")
+    parser.add_argument("--grid", type=grid_nodes, default=33, metavar="N", help="N x N film grid (default 33)")
+    parser.add_argument("--dt-us", type=positive_float, default=1.0, help="time step in us (default 1)")
     parser.add_argument("--settle", type=non_negative_float, default=0.5,
                         help="simulated time after the pulse, in pulse widths (default 0.5)")
-    parser.add_argument("--failure-nm", type=non_negative_float, default=0.0, help="failure clearance in nm (default 0)")
-    parser.add_argument("--critical", action="store_true", help="bisect the critical shock per pulse width")
-    parser.add_argument("--high-g", type=positive_float, default=2000.0, help="bisection upper bound in G (default 2000)")
-    parser.add_argument("--tolerance-g", type=positive_float, default=10.0, help="bisection tolerance in G (default 10)")
+    parser.add_argument("--layout", choices=("single", "processes"), default="single")
+    parser.add_argument("--bag", help="bag folder to create (default bags/opshock_<time>)")
+    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                        help="any other scenario value, e.g. air_bearing_solver.glide_height_nm=2")
+    parser.add_argument("--namespace", default=None, help="ROS namespace of the run (default /hdd_<pid>)")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument("--plots", nargs="?", const="", default=None, metavar="DIR",
+                        help="write PNG plots (default: into the bag folder)")
+
+
+def scenario_settings(args) -> list:
+    """The ``--set`` list that turns the template into this op-shock (then the user's own)."""
+    if bool(args.slider) == bool(args.cml):
+        raise ValueError("give exactly one slider design: a YAML file, or --cml DIR with rail.dat and run.dat")
+    design = ([f"air_bearing_solver.slider={Path(args.slider).resolve()}", "air_bearing_solver.cml_dir=''"]
+              if args.slider else [f"air_bearing_solver.cml_dir={Path(args.cml).resolve()}",
+                                   "air_bearing_solver.slider=''"])
+    amplitude = -args.amplitude_g if args.negative else args.amplitude_g
+    out = design + [f"shock_generator.amplitude_g={amplitude}", f"shock_generator.pulse_width_ms={args.pulse_ms}",
+                    f"lockstep_clock.duration_ms={args.pulse_ms * (1.0 + args.settle)}",
+                    f"lockstep_clock.dt_us={args.dt_us}", f"air_bearing_solver.grid={args.grid}"]
+    participants = ["shock_generator", "structural_integrator", "air_bearing_solver"]
+    if args.ramps != "none":
+        participants.insert(2, "ramp_contact_monitor")
+        out += [f"ramp_contact_monitor.top={args.ramps}", f"ramp_contact_monitor.bottom={args.ramps}"]
+    else:
+        out.append("structural_integrator.contact_dof=''")
+    out.append(f"lockstep_clock.participants=[{', '.join(participants)}]")
+    if args.drive_model == "lumped":
+        out += ["structural_integrator.model=lumped", "structural_integrator.output_dofs=[]"]
+        if args.ramps != "none":
+            out.append("structural_integrator.contact_dof=disk_at_ramp")
+    else:
+        out.append(f"structural_integrator.drive_model={args.drive_model}")
+    if args.drive:
+        out.append(f"structural_integrator.drive_path={Path(args.drive).resolve()}")
+    return out + list(args.set)
+
+
+def build_scenario(args) -> dict:
+    """The op-shock scenario of the flags (raises ScenarioError/ValueError naming a bad one)."""
+    scenario = scn.apply_overrides(scn.load(TEMPLATE), scenario_settings(args))
+    if args.drive_model == "lumped":   # the lumped drive has no drive YAML sections
+        scenario["structural_integrator"] = {k: v for k, v in scenario["structural_integrator"].items()
+                                             if not k.startswith("drive")}
+    return scenario
 
 
 def main(args):
-    from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
-    from hdd_sim_ros.core.coupled.op_shock import critical_shock, drive_disk_motion, lumped_disk_motion, op_shock
-    from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics
-    from hdd_sim_ros.core.shock import HalfSine
     try:
-        case = load_case(args)
-        forces = case.forces if case.forces is not None and case.forces.any else None
-        grid = (args.grid, args.grid)
-        steady = solve_attitude(case.geometry, case.conditions, grid=grid, forces=forces, scheme="tvd")
-        if not steady.converged:
-            raise ValueError(f"steady flight did not converge: {steady.message}")
-        sign = -1.0 if args.negative else 1.0
-        dt = args.dt_us * S_PER_US
-        failure = args.failure_nm * M_PER_NM
-
-        def make_dynamics():
-            return SliderDynamics(case.geometry, case.conditions, grid=grid, scheme="tvd", forces=forces,
-                                  steady=steady)
-
-        spec = None
-        if args.disk == "drive":
-            from hdd_sim_ros.participants.drive_outputs import load_drive_spec
-            from hdd_sim_ros.participants.structural import SCHEMA
-            defaults = SCHEMA.parse({})
-            spec = load_drive_spec({"drive_path": args.drive, "drive_model": args.drive_model,
-                                    "ramp_angle_rad": defaults["ramp_angle_rad"]})
-
-        def disk_for(shock, duration):
-            if args.disk == "lumped":
-                return lumped_disk_motion(shock, duration)
-            return drive_disk_motion(spec, shock, duration) if spec is not None else None
-
-        out = {"steady_min_gap_nm": steady.min_gap_m / M_PER_NM, "disk": args.disk, "grid": {"nx": args.grid,
-               "ny": args.grid}, "dt_us": args.dt_us, "sign": "negative" if args.negative else "positive"}
-        if args.critical:
-            rows = []
-            for width_ms in args.pulse_ms:
-                T = width_ms * S_PER_MS
-                duration = T * (1.0 + args.settle)
-
-                def make_shock(a_g, T=T):
-                    return HalfSine(amplitude_m_s2=g_to_m_s2(sign * a_g), pulse_width_s=T)
-
-                def progress(a_g, r, width_ms=width_ms):
-                    print(f"[opshock] {width_ms:g} ms, {a_g:.0f} G: minimum clearance {r.min_clearance_m / M_PER_NM:.3f}"
-                          f" nm{' FAILS' if r.failed else ''}", file=sys.stderr, flush=True)
-
-                crit, runs = critical_shock(make_dynamics, make_shock, disk_for=lambda s, d=duration: disk_for(s, d),
-                                            duration_s=duration, dt_s=dt, failure_gap_m=failure,
-                                            high_g=args.high_g, tolerance_g=args.tolerance_g, progress=progress)
-                rows.append({"pulse_ms": width_ms, "critical_g": crit,
-                             "runs": [{"amplitude_g": a, "min_clearance_nm": c / M_PER_NM, "failed": f}
-                                      for a, c, f in runs]})
-            out["critical"] = rows
-        else:
-            T = args.pulse_ms[0] * S_PER_MS
-            duration = T * (1.0 + args.settle)
-            shock = HalfSine(amplitude_m_s2=g_to_m_s2(sign * args.amplitude_g), pulse_width_s=T)
-            r = op_shock(make_dynamics(), shock, disk_for(shock, duration), duration_s=duration, dt_s=dt,
-                         failure_gap_m=failure, progress=lambda n, N, t, w: print(
-                             f"[opshock] step {n}/{N}  t = {t / S_PER_MS:.4f} ms  elapsed {w:.1f} s  "
-                             f"ETA {w * (N - n) / n:.1f} s", file=sys.stderr, flush=True))
-            out.update({"amplitude_g": args.amplitude_g, "pulse_ms": args.pulse_ms[0],
-                        "min_clearance_nm": r.min_clearance_m / M_PER_NM,
-                        "min_clearance_time_ms": r.min_clearance_time_s / S_PER_MS,
-                        "max_clearance_nm": float(np.max(r.min_gap_m)) / M_PER_NM,
-                        "failed": r.failed, "message": r.message, "steps": r.steps, "wall_time_s": r.wall_time_s})
-    except (ValueError, OSError) as exc:
+        scenario = build_scenario(args)
+    except ValueError as exc:
         print(f"hdd-sim opshock: {exc}", file=sys.stderr)
         return 2
-    if args.plots:
-        from hdd_sim_ros.airbearing_plots import write_critical_plot, write_opshock_plot
-        out["plots"] = [str(write_critical_plot(out["critical"], args.negative, args.plots) if args.critical
-                            else write_opshock_plot(r, shock, args.plots))]
-    if args.json:
-        print(json.dumps(out))
-        return 0
-    print(f"steady minimum clearance {out['steady_min_gap_nm']:.3f} nm ({args.grid} x {args.grid}, disk {args.disk})")
-    if args.critical:
-        for row in out["critical"]:
-            crit = "none up to the upper bound" if row["critical_g"] is None else f"{row['critical_g']:.0f} G"
-            print(f"{out['sign']} {row['pulse_ms']:g} ms: critical shock {crit} ({len(row['runs'])} runs)")
-    else:
-        print(f"{out['sign']} {args.amplitude_g:g} G, {args.pulse_ms[0]:g} ms: minimum clearance "
-              f"{out['min_clearance_nm']:.3f} nm at {out['min_clearance_time_ms']:.4f} ms, maximum "
-              f"{out['max_clearance_nm']:.3f} nm; {'FAILS: ' + out['message'] if out['failed'] else 'survives'} "
-              f"({out['steps']} steps, {out['wall_time_s']:.1f} s)")
-    for path in out.get("plots", []):
-        print(f"plot {path}")
-    return 0
+    with tempfile.TemporaryDirectory(prefix="hdd_opshock_") as tmp:
+        path = Path(tmp) / "opshock.yaml"
+        scn.to_yaml(scenario, path)
+        run_args = argparse.Namespace(scenario=str(path), layout=args.layout, bag=args.bag, set=[],
+                                      namespace=args.namespace, json=args.json, plots=args.plots)
+        return run.main(run_args)

@@ -12,7 +12,9 @@ Modules
 :mod:`.slider_stand_in`
     The linear air-bearing stand-in of a drive YAML: its 3x3 stiffness and damping on the
     slider-disk gap coordinates, and the numbers of a slider design flown to stand in for it.
-:mod:`.op_shock`
-    Op-shock of the interface on the nonlinear air bearing with the disk motion of a drive
-    model (one-way), and the critical-shock bisection.
+:mod:`.interface`
+    The structure side of the two-way film coupling of an op-shock step (reference Fig.
+    2.16): a Newton iteration on the gap coordinates with the film's derivative and the
+    structure's one-step compliance; the film side is
+    :class:`hdd_sim_ros.core.airbearing.dynamics.film.TransientFilm`.
 """
