@@ -147,9 +147,10 @@ def find_failure(h: InterfaceHistories, failure_gap_m: float = 0.0) -> Failure |
                    mechanism, negative)
 
 
-def relative_pitch_spectrum(h: InterfaceHistories, modes_hz=(), peaks: int = 3):
+def relative_pitch_spectrum(h: InterfaceHistories, modes=(), peaks: int = 3):
     """FFT amplitude of the relative pitch (Figs. 3.8-3.11): (f_hz, amplitude_rad, peaks), the
-    peaks a list of {frequency_hz, amplitude_urad, nearest_mode_hz} (nearest of ``modes_hz``)."""
+    peaks a list of {frequency_hz, amplitude_urad, nearest_mode_hz, nearest_mode} (the nearest
+    of ``modes``: (frequency_hz, label) pairs, e.g. of ``hdd-sim modes``)."""
     if "pitch" not in h.attitude:
         return np.empty(0), np.empty(0), []
     t, p = h.attitude["pitch"]
@@ -163,11 +164,36 @@ def relative_pitch_spectrum(h: InterfaceHistories, modes_hz=(), peaks: int = 3):
     f = np.fft.rfftfreq(x.size, dt)
     interior = np.flatnonzero((amp[1:-1] > amp[:-2]) & (amp[1:-1] >= amp[2:])) + 1
     top = interior[np.argsort(amp[interior])[::-1][:peaks]]
-    modes = np.asarray(list(modes_hz), float)
-    out = [{"frequency_hz": float(f[i]), "amplitude_urad": float(amp[i] / RAD_PER_URAD),
-            "nearest_mode_hz": float(modes[np.argmin(np.abs(modes - f[i]))]) if modes.size else None}
-           for i in sorted(top, key=lambda i: f[i])]
+    modes = list(modes)
+    freqs = np.array([m[0] for m in modes], float)
+    out = []
+    for i in sorted(top, key=lambda i: f[i]):
+        k = int(np.argmin(np.abs(freqs - f[i]))) if modes else None
+        out.append({"frequency_hz": float(f[i]), "amplitude_urad": float(amp[i] / RAD_PER_URAD),
+                    "nearest_mode_hz": None if k is None else float(freqs[k]),
+                    "nearest_mode": None if k is None else str(modes[k][1])})
     return f, amp, out
+
+
+def drive_modes_of_run(bag_path, count: int = 30) -> list:
+    """(frequency_hz, label) of the structural modes of the drive a run used (its
+    ``scenario.yaml`` beside the bag folder, ``structural_integrator.model: drive``), as
+    ``hdd-sim modes`` lists them; empty for other structures or without the scenario."""
+    import json
+
+    import yaml
+    scenario = Path(bag_path).parent / "scenario.yaml"
+    if not scenario.exists():
+        return []
+    section = (yaml.safe_load(scenario.read_text()) or {}).get("structural_integrator", {}).get("ros__parameters", {})
+    if section.get("model") != "drive":
+        return []
+    from hdd_sim_ros.cli.modes import run_modes
+    from hdd_sim_ros.participants.drive_outputs import DEFAULT_DRIVE, resolve_drive_path
+    sets = [f"{k.removeprefix('drive.')}={json.dumps(v)}" for k, v in section.items() if k.startswith("drive.")]
+    path = resolve_drive_path(section.get("drive_path") or DEFAULT_DRIVE)
+    result = run_modes(path, section.get("drive_model", "full"), sets, count)
+    return [(m["freq_hz"], f"{m['component']} {m['label']}") for m in result["modes"]]
 
 
 def interface_summary(bag_path, failure_gap_nm: float = 0.0, namespace: str | None = None) -> dict | None:
@@ -218,12 +244,12 @@ def _plot(ax, series, scale, title, ylabel, last):
         ax.set_xlabel("simulation time [ms]")
 
 
-def write_interface_plots(bag_path, out_dir, failure_gap_nm: float = 0.0, modes_hz=(),
+def write_interface_plots(bag_path, out_dir, failure_gap_nm: float = 0.0, modes=(),
                           namespace: str | None = None) -> list[Path]:
     """``interface.png`` (disk displacement at the slider, relative displacement, relative and
     absolute pitch, minimum clearance, film force and its parts: Figs. 3.3-3.7, 3.12) and
     ``pitch_spectrum.png`` (FFT of the relative pitch, peaks labelled with the nearest of
-    ``modes_hz``: Figs. 3.8-3.11); nothing without a coupled film."""
+    ``modes``, (frequency_hz, label) pairs: Figs. 3.8-3.11); nothing without a coupled film."""
     h = read_interface(bag_path, namespace)
     if not h.coupled:
         return []
@@ -262,13 +288,13 @@ def write_interface_plots(bag_path, out_dir, failure_gap_nm: float = 0.0, modes_
     fig.tight_layout()
     written = [out / "interface.png"]
     fig.savefig(written[0], format="png")
-    f, amp, peaks = relative_pitch_spectrum(h, modes_hz)
+    f, amp, peaks = relative_pitch_spectrum(h, modes)
     if f.size:
         fig, (ax,) = _figure(1)
         band = f <= min(20e3, f[-1])
         ax.plot(f[band] / 1e3, amp[band] / RAD_PER_URAD, linewidth=1.0)
         for p in peaks:
-            label = f"{p['frequency_hz']:.0f} Hz" + (f" (mode {p['nearest_mode_hz']:.0f} Hz)"
+            label = f"{p['frequency_hz']:.0f} Hz" + (f"\n({p['nearest_mode']}, {p['nearest_mode_hz']:.0f} Hz)"
                                                     if p["nearest_mode_hz"] is not None else "")
             ax.annotate(label, (p["frequency_hz"] / 1e3, p["amplitude_urad"]), fontsize="small")
         ax.set_title("FFT of the relative pitch (Figs. 3.8-3.11)")

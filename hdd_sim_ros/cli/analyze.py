@@ -8,6 +8,9 @@ def add_arguments(parser):
     parser.add_argument("bag", help="bag folder (the one holding metadata.yaml)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument("--plots", metavar="DIR", help="write PNG plots into DIR")
+    parser.add_argument("--modes", action="store_true",
+                        help="label the relative-pitch spectrum's peaks with the drive's nearest structural modes "
+                             "(hdd-sim modes of the run's drive model; needs scenario.yaml beside the bag)")
 
 
 def main(args):
@@ -17,9 +20,17 @@ def main(args):
     except ValueError as exc:
         print(f"hdd-sim analyze: {exc}", file=sys.stderr)
         return 2
+    if args.modes and "interface" in summary:
+        from hdd_sim_ros.interface_analysis import drive_modes_of_run, read_interface, relative_pitch_spectrum
+        modes = drive_modes_of_run(Path(args.bag))
+        summary["interface"]["pitch_spectrum_peaks"] = relative_pitch_spectrum(read_interface(Path(args.bag)), modes)[2]
     if args.plots:
         from hdd_sim_ros.plots import write_plots
         summary["plots"] = [str(p) for p in write_plots(Path(args.bag), Path(args.plots))]
+        if args.modes and "interface" in summary:
+            from hdd_sim_ros.interface_analysis import write_interface_plots
+            summary["plots"] = sorted(set(summary["plots"]) | {str(p) for p in write_interface_plots(
+                Path(args.bag), Path(args.plots), modes=modes)})
     if args.json:
         print(json.dumps(summary))
     else:
