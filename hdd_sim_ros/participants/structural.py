@@ -45,7 +45,7 @@ from hdd_sim_ros.participants.air_bearing import film_sample
 from hdd_sim_ros.units import M_PER_NM, RAD_PER_URAD, ns_to_s
 
 MODEL_SOURCES = ("lumped", "npz", "matrix_market", "drive")
-AIR_BEARING_COUPLINGS = ("none", "coupled")
+AIR_BEARING_COUPLINGS = ("none", "coupled", "one_way")
 GAP_FIELDS = ("gap_fh_m", "gap_pitch_rad", "gap_roll_rad", "gap_fh_rate_m_s", "gap_pitch_rate_rad_s",
               "gap_roll_rate_rad_s", "coupling_residual")
 """The coupled structure's extra lockstep fields: the change of the gap coordinates from the
@@ -69,7 +69,9 @@ SCHEMA = Schema("structural_integrator", (
     Field("contact_dof", "str", "", doc="disk DOF at the ramp (drive: disk_at_ramp); empty = no ramp coupling"),
     Field("air_bearing", "str", "none", choices=AIR_BEARING_COUPLINGS,
           doc="none: the structure's own air bearing (the lumped model's film spring, a drive's linear "
-              "stand-in); coupled: the air_bearing_solver's film, two-way, every step (reference Fig. 2.16)"),
+              "stand-in); coupled: the air_bearing_solver's film, two-way, every step (reference Fig. 2.16); "
+              "one_way: the structure keeps its own air bearing and only tells the film its gap (the film's "
+              "force does not act back)"),
     Field("coupling_tolerance_nm", "float", 0.002, minimum=0.0, exclusive_minimum=True,
           doc="a coupled step is converged when the structure's answer to the film's load moves fh by less"),
     Field("coupling_tolerance_urad", "float", 0.002, minimum=0.0, exclusive_minimum=True,
@@ -117,6 +119,7 @@ class StructuralParticipant:
         self.hga = self._hga_trial = self._hga_state = None
         self.dimple_params = None
         self.coupled = cfg["air_bearing"] == "coupled"
+        self.one_way = cfg["air_bearing"] == "one_way"
         self.coupling = None
         stray = sorted(k for k in cfg if k.startswith("drive."))
         if cfg["model"] != "drive" and stray:
@@ -130,6 +133,8 @@ class StructuralParticipant:
         if self.wants_contact:
             self.inputs["ramp_contact_monitor"] = True
         self._iface = self._film = self._film_trial = None
+        if self.one_way:
+            self.fields = StructuralParticipant.fields + GAP_FIELDS
         if self.coupled:
             self.inputs["air_bearing_solver"] = True
             self.fields = StructuralParticipant.fields + GAP_FIELDS
@@ -147,7 +152,7 @@ class StructuralParticipant:
         self.wants_contact = self.contact is not None
         self._start(self.model.M, self.model.C, self.model.K, self.model.r, ())
         self._observe = lambda x: x[self.out_index]
-        if cfg["air_bearing"] == "coupled":
+        if cfg["air_bearing"] != "none":
             self._couple_lumped(cfg)
 
     def _couple_lumped(self, cfg):
@@ -156,12 +161,13 @@ class StructuralParticipant:
         if cfg["model"] != "lumped":
             raise ScenarioError("structural_integrator.air_bearing: coupled needs model lumped or drive "
                                 f"(exported matrices have no slider-disk gap rows), got model {cfg['model']!r}")
-        if "lumped.air_bearing_stiffness_n_m" in cfg:
-            raise ScenarioError("structural_integrator.lumped.air_bearing_stiffness_n_m: the coupled film "
-                                "replaces the lumped film spring; remove the setting")
-        self.model = lumped_model.build_lumped_model(dataclasses.replace(lumped_params(cfg),
-                                                                         air_bearing_stiffness_n_m=0.0))
-        self._start(self.model.M, self.model.C, self.model.K, self.model.r, ())
+        if self.coupled:   # one way keeps the lumped film spring
+            if "lumped.air_bearing_stiffness_n_m" in cfg:
+                raise ScenarioError("structural_integrator.lumped.air_bearing_stiffness_n_m: the coupled film "
+                                    "replaces the lumped film spring; remove the setting")
+            self.model = lumped_model.build_lumped_model(dataclasses.replace(lumped_params(cfg),
+                                                                             air_bearing_stiffness_n_m=0.0))
+            self._start(self.model.M, self.model.C, self.model.K, self.model.r, ())
         rows = np.zeros((1, len(self.model.dof_names)))
         rows[0, self.model.index("disk_at_slider")], rows[0, self.model.index("slider")] = 1.0, -1.0
         self.coupling = GapCoupling(rows, (0,), np.zeros(3), np.zeros(3))
@@ -199,7 +205,7 @@ class StructuralParticipant:
         if self.coupled:   # the coupled film takes the place of the linear stand-in
             self.spec = drive_plant.without_stand_in(self.spec)
         plant = self.plant = drive_plant.build_plant(self.spec, self.cache_dir)
-        if self.coupled:
+        if self.coupled or self.one_way:
             self.coupling = GapCoupling(plant.slider_gap_rows, (0, 1, 2), np.zeros(3), np.zeros(3))
         self.contact = plant.ramp_dof if self.wants_contact else None
         rows = plant.rows[self._pick]
@@ -245,6 +251,8 @@ class StructuralParticipant:
             final, extra = self._coupled_step(tick, inputs.get("air_bearing_solver"), F, f_imp)
         else:
             self._trial = self._step(tick.dt_ns, F, f_imp)
+            if self.one_way:
+                extra = (*self.coupling.theta(self._trial.u), *self.coupling.rate(self._trial.v), 0.0)
         if self.contact is None:
             return Result((0.0, 0.0, *extra), final=final)
         compliance = self.solver.compliance(tick.dt_ns, [self.contact], t_s=ns_to_s(tick.t_ns))[0, 0]
