@@ -20,7 +20,10 @@ Modes
     forces from the steady flight (N, N m, N m, conjugate to fh, pitch, roll), their 3x3
     derivative, the minimum clearance and where it is, and the film's positive and
     negative force. Every iteration of a step starts from the committed state; the last
-    one is committed.
+    one is committed. Once the structure reports its step converged on the film's last
+    answer (its ``coupling_residual`` <= 1), that answer is repeated instead of solving the
+    film again at a gap within the tolerance of it: a converged step costs one film solve
+    per Newton update, not one more.
 ``linear``
     The same exchange with the film replaced by its linearization at the steady flight
     (loads = steady stiffness x gap change): the drive's linear stand-in, over the
@@ -141,6 +144,7 @@ class AirBearingParticipant:
         self._steps = 0
         self._near_dt_ns = None
         self._trial = self._committed = None
+        self._trial_tick = None
 
     @staticmethod
     def topics():
@@ -180,10 +184,17 @@ class AirBearingParticipant:
         if self._near_dt_ns is None:
             dt_us = self.cfg["near_contact_dt_us"]
             self._near_dt_ns = int(round(dt_us * 1e3)) if dt_us > 0 else max(1, tick.dt_ns // 10)
-        gap = np.asarray(inputs["structural_integrator"][2:5], float)
-        rates = np.asarray(inputs["structural_integrator"][5:8], float)
-        film = self.film.trial(ns_to_s(tick.dt_ns), self.film.theta_s + gap)
-        self._trial = (film, gap, rates)
+        data = inputs["structural_integrator"]
+        gap, rates, residual = np.asarray(data[2:5], float), np.asarray(data[5:8], float), float(data[8])
+        if 0.0 <= residual <= 1.0 and self._trial is not None and self._trial_tick == (tick.step, tick.dt_ns):
+            # the structure has converged on the film's last answer (its new gap differs from the
+            # one that answer was computed at by less than its tolerance): that trial is the
+            # step's film, and answering with it again keeps the two consistent
+            film, gap, _ = self._trial
+            self._trial = (film, gap, rates)
+        else:
+            film = self.film.trial(ns_to_s(tick.dt_ns), self.film.theta_s + gap)
+            self._trial, self._trial_tick = (film, gap, rates), (tick.step, tick.dt_ns)
         dQ = film.Q - self.film.Q_static
         values = (*gap, *dQ, *film.jacobian.ravel(), film.min_gap_m, *film.min_gap_xy_m,
                   film.positive_force_n, film.negative_force_n, *film.loads)

@@ -32,7 +32,7 @@ import yaml
 from sensor_msgs.msg import JointState
 
 from hdd_sim_ros.core.coupled import drive_plant
-from hdd_sim_ros.core.coupled.interface import GapCoupling, InterfaceStep
+from hdd_sim_ros.core.coupled.interface import GapCoupling, InterfaceStep, film_drift
 from hdd_sim_ros.participants import drive_outputs
 from hdd_sim_ros.core.structure import lumped_model
 from hdd_sim_ros.core.integrate import newmark
@@ -132,7 +132,8 @@ class StructuralParticipant:
         self.inputs = {"shock_generator": False}
         if self.wants_contact:
             self.inputs["ramp_contact_monitor"] = True
-        self._iface = self._film = self._film_trial = None
+        self._iface = self._film = self._film_trial = self._film_before = None
+        self._film_dt_ns = self._step_dt_ns = None
         if self.one_way:
             self.fields = StructuralParticipant.fields + GAP_FIELDS
         if self.coupled:
@@ -268,7 +269,11 @@ class StructuralParticipant:
 
         if tick.iteration == 0 or self._iface is None:
             self._iface = InterfaceStep(self.coupling, respond, self._film, self.tolerance)
-            theta, final = self._iface.predict(), False
+            drift = None
+            if self._film is not None and self._film_before is not None:
+                drift = film_drift(self._film, self._film_before, tick.dt_ns / self._film_dt_ns)
+            theta, final = self._iface.predict(drift), False
+            self._step_dt_ns = tick.dt_ns
         else:
             if film is None:
                 raise RuntimeError("the coupled structure needs the air_bearing_solver's data every iteration")
@@ -293,7 +298,8 @@ class StructuralParticipant:
         self.state = self._trial
         self._hga_state = self._hga_trial
         if self.coupled:
-            self._film = self._film_trial
+            self._film_before, self._film = self._film, self._film_trial
+            self._film_dt_ns = self._step_dt_ns
             self._iface = None
 
     def outputs(self, t_ns):

@@ -20,7 +20,9 @@ rotations):
   structure's states agree to it.
 
 The first iteration of a step predicts with the film linearized at the last committed
-step (its Q and J), so a step usually converges in two or three film solves.
+step (its Q and J) plus the load drift of the last step that the attitude change does not
+explain (:func:`film_drift`: the pressure's own evolution), so a step usually converges on
+the film's first answer.
 
 Nothing here knows the structure or the film: :class:`InterfaceStep` works with any
 ``respond`` callable and any film sample. Units SI (m, rad, N, N m).
@@ -32,7 +34,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["FilmSample", "GapCoupling", "InterfaceStep", "gap_scale", "PROBE"]
+__all__ = ["FilmSample", "GapCoupling", "InterfaceStep", "film_drift", "gap_scale", "PROBE"]
 
 PROBE = np.array([1e-3, 1e-6, 1e-6])
 """Load increments (N, N m, N m) of the forward differences that give dS/dQ: about a tenth
@@ -91,6 +93,14 @@ class GapCoupling:
         return np.asarray(self.rows.T @ dQ).ravel()
 
 
+def film_drift(last: FilmSample, before: FilmSample, step_ratio: float = 1.0) -> np.ndarray:
+    """(3,) the film's load change over a step that its attitude change does not explain,
+    ``(Q_n - Q_n-1) - J_n (theta_n - theta_n-1)``, scaled by the ratio of the coming step
+    to the last: the pressure's own evolution, extrapolated (first order) into the next step's
+    prediction."""
+    return step_ratio * ((last.Q - before.Q) - last.jacobian @ (last.theta - before.theta))
+
+
 def gap_scale(length_m: float, width_m: float) -> np.ndarray:
     """(3,) the gap change per unit of (fh, pitch, roll): 1, L, W (m per m, m per rad)."""
     return np.array([1.0, length_m, width_m])
@@ -142,10 +152,14 @@ class InterfaceStep:
         out[a] = theta[a] + np.linalg.solve(A, (s - theta)[a])
         return out
 
-    def predict(self) -> np.ndarray:
-        """The first attitude of the step, from the film linearized at the last step."""
+    def predict(self, drift=None) -> np.ndarray:
+        """The first attitude of the step, from the film linearized at the last step; ``drift``
+        (3,): the film's expected load change over the step at a fixed attitude (e.g.
+        :func:`film_drift` of the last two steps), or None."""
         prev = self.previous
         Q0 = self.coupling.Q_static if prev is None else prev.Q
+        if prev is not None and drift is not None:
+            Q0 = Q0 + np.asarray(drift, float)
         s, self.result = self.respond(Q0)
         self.G = self._compliance(Q0, s)
         # the film linearized about the last attitude: Q(theta) ~ Q0 + J (theta - theta_prev)
