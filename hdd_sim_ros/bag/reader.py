@@ -288,6 +288,26 @@ class Bag:
             else:  # heapq.merge is stable: on equal timestamps earlier files come first
                 yield from heapq.merge(*streams, key=lambda item: item[2])
 
+    def timestamps(self, topics):
+        """Yield ``(topic, timestamp_ns)`` of every message on ``topics``, file by file,
+        without deserialising anything (for counting a long bag quickly)."""
+        wanted = set(topics)
+        if not wanted:
+            return
+        paths = [self.path] if self._compressed else self.files
+        for path in paths:
+            try:
+                with Reader(path) as part:
+                    conns = [c for c in part.connections if c.topic in wanted]
+                    if not conns:
+                        continue
+                    for conn, timestamp, _data in part.messages(conns):
+                        yield conn.topic, timestamp
+            except (ReaderError, OSError) as err:
+                raise BagReadError(
+                    f"cannot read split {str(path)!r} of bag {str(self.path)!r}: {err}"
+                ) from err
+
     def _clusters(self) -> list[list[Path]]:
         """Group consecutive split files whose time ranges overlap.
 
