@@ -32,7 +32,7 @@ def test_participant_that_dies_is_named_at_once():
     procs = {"structural_integrator": FakeProc(0.0, code=-9), launcher.CLOCK: FakeProc(60.0)}
     t0 = time.monotonic()
     reason = launcher._watch(procs)
-    assert "structural_integrator exited unexpectedly (exit code -9)" in reason
+    assert "structural_integrator exited unexpectedly (killed by SIGKILL)" in reason
     assert time.monotonic() - t0 < 1.0
 
 

@@ -2,8 +2,23 @@
 
 Writes the bag, the resolved scenario.yaml and (with --plots) PNG plots into --bag DIR
 (default bags/<scenario>_<time>). With --json prints one JSON object: steps, sim_time_s,
-wall_time_s, bag, peaks (peak |displacement| in m per output DOF), peaks_rad (slopes and
-rotations, rad), ok, reason.
+wall_time_s, bag, bag_steps (last step the bag holds on every per-step topic), bag_check,
+peaks (peak |displacement| in m per output DOF), peaks_rad (slopes and rotations, rad), ok,
+reason, exit_code.
+
+A run is ok only when the bag holds every step the clock finished on every per-step topic.
+SIGINT (Ctrl-C), SIGTERM and SIGHUP stop every node, close the bag and print the summary; a
+second Ctrl-C forces the stop (the recorder still closes the bag; a third kills it too).
+
+exit codes:
+  0    ok: every step run and in the bag
+  2    bad input, or a participant failed (its error in the reason)
+  3    a node did not answer at start
+  4    a participant or the recorder stalled during a step (named)
+  5    a step did not converge within lockstep_clock.max_iterations
+  6    a node died or stalled (named; the clock's watchdog included)
+  7    the bag lacks a step the clock finished (the first gap named)
+  128+N  interrupted by signal N: 130 SIGINT, 143 SIGTERM, 129 SIGHUP
 """
 import json
 import os
@@ -28,6 +43,15 @@ def add_arguments(parser):
 
 
 def main(args):
+    with launcher.StopSignals() as signals:
+        try:
+            return _run(args, signals)
+        except launcher.Interrupted as stop:
+            print(f"hdd-sim run: interrupted by {stop} before the run started", file=sys.stderr)
+            return launcher.SIGNAL_EXIT_BASE + int(stop.signum)
+
+
+def _run(args, signals):
     try:
         scenario = scn.apply_overrides(scn.load(args.scenario), args.set)
         checked = launcher.check(scenario)
@@ -38,22 +62,26 @@ def main(args):
         return 2
     namespace = args.namespace if args.namespace is not None else f"/hdd_{os.getpid()}"
     print(f"hdd-sim run: layout {args.layout}, namespace {namespace or '/'}, bag {bag}", file=sys.stderr)
-    if args.layout == "single":
-        result = launcher.run_single(scenario, bag / "bag", namespace, checked=checked)
-    else:
-        result = launcher.run_processes(scenario, bag / "bag", namespace, checked=checked)
+    run = launcher.run_single if args.layout == "single" else launcher.run_processes
+    result = run(scenario, bag / "bag", namespace, checked=checked, signals=signals)
+    signals.immediate = False   # the summary is printed whatever comes now
     scn.to_yaml(scenario, bag / "scenario.yaml")
-    out = {"ok": result.ok, "reason": result.reason, "steps": result.steps, "sim_time_s": result.sim_time_s,
-           "wall_time_s": result.wall_time_s, "bag": str(bag / "bag"), "layout": args.layout, "peaks": {},
-           "peaks_rad": {}}
+    out = {"ok": result.ok, "reason": result.reason, "exit_code": 0 if result.ok else (result.exit_code or 1),
+           "steps": result.steps, "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
+           "bag": str(bag / "bag"), "bag_steps": result.bag_steps, "bag_check": result.bag_note,
+           "layout": args.layout, "peaks": {}, "peaks_rad": {}}
     if (bag / "bag" / "metadata.yaml").exists():
         from hdd_sim_ros.analysis import summarize
-        summary = summarize(bag / "bag")
-        out["peaks"] = summary["peaks"]
-        out["peaks_rad"] = summary["peaks_rad"]
-        if args.plots is not None:
-            from hdd_sim_ros.plots import write_plots
-            out["plots"] = [str(p) for p in write_plots(bag / "bag", Path(args.plots or bag))]
+        try:
+            summary = summarize(bag / "bag")
+        except ValueError as exc:
+            print(f"hdd-sim run: cannot summarise the bag: {exc}", file=sys.stderr)
+        else:
+            out["peaks"] = summary["peaks"]
+            out["peaks_rad"] = summary["peaks_rad"]
+            if args.plots is not None:
+                from hdd_sim_ros.plots import write_plots
+                out["plots"] = [str(p) for p in write_plots(bag / "bag", Path(args.plots or bag))]
     if not result.ok:
         print(f"hdd-sim run: FAILED: {result.reason}", file=sys.stderr)
     if args.json:
@@ -61,8 +89,12 @@ def main(args):
     else:
         print(f"{'ok' if result.ok else 'FAILED'}: {result.steps} steps, {result.sim_time_s * 1e3:.4f} ms simulated "
               f"in {result.wall_time_s:.2f} s; bag {out['bag']}")
+        if result.bag_note:
+            print(f"  {result.bag_note}")
+        if not result.ok:
+            print(f"  reason: {result.reason} (exit code {out['exit_code']})")
         for dof, peak in out["peaks"].items():
             print(f"  peak |{dof}| = {peak * 1e6:.4f} um")
         for dof, peak in out["peaks_rad"].items():
             print(f"  peak |{dof}| = {peak * 1e6:.4f} urad")
-    return 0 if result.ok else (result.exit_code or 1)
+    return out["exit_code"]

@@ -14,6 +14,15 @@ One step (DESIGN.md, dissertation Fig. 2.16):
 
 Waiting is bounded: at start for ``start_timeout_s`` (then an error naming who is missing),
 during a step for ``step_timeout_s`` (then an error naming who stalled).
+
+The recorder (``recorder``, when set) is part of the handshake: it acknowledges the last step
+it has written on every per-step topic (status ``recorded``); the clock starts step n+1 only
+while that acknowledgement is at most ``record_window_steps`` behind step n (so a slow
+recorder never falls further behind than the topics' history keeps, and a stalled one stops
+the run naming it), and calls a run finished only once the recorder has acknowledged its
+last step. A stop request (service, signal) ends the run at once, dropping the step in
+progress. ``heartbeat(step, t_ns)`` is called while the clock waits and steps, so a
+supervisor can tell a stalled clock from a slow run.
 """
 import sys
 import time
@@ -38,6 +47,15 @@ class ClockConfig:
     step_timeout_s: float = 5.0
     real_time_factor: float = 0.0
     progress_interval_s: float = 2.0
+    recorder: str = ""
+    record_window_steps: int = 16
+
+    @property
+    def window_steps(self):
+        """Steps the clock may run ahead of the recorder's acknowledgement: the configured
+        window, capped so that a full window of steps at ``max_iterations`` fits in the
+        topics' history (:data:`~hdd_sim_ros.lockstep.protocol.HISTORY_DEPTH`)."""
+        return max(1, min(self.record_window_steps, proto.HISTORY_DEPTH // (self.max_iterations + 2) - 2))
 
 
 @dataclass(frozen=True)
@@ -50,6 +68,14 @@ class ClockResult:
     wall_time_s: float
     reason: str = ""
     exit_code: int = 0
+    recorded_step: int = -1
+    """Last step the recorder acknowledged (-1: none, or no recorder)."""
+    segments: tuple = ()
+    """The steps' sizes, ``((dt_ns, count), ...)`` from t = 0 (bag.completeness.step_times_ns)."""
+    bag_steps: int = -1
+    """Last step the bag holds on every per-step topic (set by the launcher's check; -1: none)."""
+    bag_note: str = ""
+    """The launcher's bag check in one line."""
 
     @property
     def sim_time_s(self):
@@ -62,13 +88,28 @@ class RunFailed(Exception):
         self.exit_code = exit_code
 
 
+class StopRequested(Exception):
+    """A stop was requested while the clock waited: the step in progress is dropped."""
+
+
+EXIT_BAG_INCOMPLETE = 7
+"""Exit code of a run whose bag lacks a step the clock finished."""
+
+FAILED_RUN_ACK_WAIT_S = 2.0
+"""After a failure the recorder may never complete the last step (a dead participant's
+outputs never come): the clock waits at most this long for its acknowledgement."""
+
+
 class LockstepClock:
     """The clock's logic over any bus; control flags are set by the node's services."""
 
-    def __init__(self, bus, config, progress=None):
+    def __init__(self, bus, config, progress=None, heartbeat=None):
         self.bus = bus
         self.config = config
         self.progress = progress if progress is not None else _stderr_progress
+        self.heartbeat = heartbeat if heartbeat is not None else _no_heartbeat
+        self.recorded = -1
+        self.segments = []
         self.paused = False
         self.budget = None
         self.stop_requested = False
@@ -88,19 +129,27 @@ class LockstepClock:
 
     def _on_report(self, msg):
         report = proto.decode_report(msg)
-        if report.status == proto.READY:
+        if report.status == proto.RECORDED:
+            if report.name == self.config.recorder:
+                self.recorded = max(self.recorded, report.step)
+        elif report.status == proto.READY:
             self._ready.add(report.name)
         elif report.status == proto.STOPPED:
             self._stopped.add(report.name)
         else:
             self._reports[(report.name, report.step, report.iteration)] = report
 
-    def _wait(self, done, timeout_s):
+    def _wait(self, done, timeout_s, interruptible=True):
+        """Spin until ``done()`` (True) or ``timeout_s`` (False); a stop request raises
+        :class:`StopRequested` unless not ``interruptible``."""
         deadline = time.monotonic() + timeout_s
         while not done():
+            if interruptible and self.stop_requested:
+                raise StopRequested()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return False
+            self.heartbeat(self.step, self.t_ns)
             self.bus.spin(min(remaining, 0.05))
         return True
 
@@ -129,18 +178,32 @@ class LockstepClock:
     def run(self):
         """Run the whole scenario; returns a :class:`ClockResult` (never raises on failure)."""
         wall0 = time.monotonic()
+        ok, reason, code = True, "", 0
         try:
             self.wait_ready()
             self._publish_clock()
             self._loop(wall0)
-            result = ClockResult(True, self.step, self.t_ns, time.monotonic() - wall0)
+        except StopRequested:
+            reason = f"stopped on request after step {self.step}"
         except RunFailed as failure:
-            result = ClockResult(False, self.step, self.t_ns, time.monotonic() - wall0, str(failure),
-                                 failure.exit_code)
+            ok, reason, code = False, str(failure), failure.exit_code
         self._flush_clock()
         self._announce(self.step + 1, 0, self.t_ns, 0, proto.CMD_STOP)
-        self._wait(lambda: set(self.config.participants) <= self._stopped | self._failed_names(), 1.0)
-        return result
+        self._wait(lambda: set(self.config.participants) <= self._stopped | self._failed_names(), 1.0,
+                   interruptible=False)
+        recorder = self.config.recorder
+        if recorder:
+            healthy = ok and not reason
+            wait_s = self.config.step_timeout_s if healthy else min(FAILED_RUN_ACK_WAIT_S, self.config.step_timeout_s)
+            if recorder in reason:   # the recorder itself failed: nothing to wait for
+                wait_s = 0.0
+            done = self._wait(lambda: self.recorded >= self.step, wait_s, interruptible=False)
+            if not done and ok:
+                ok, code = False, EXIT_BAG_INCOMPLETE
+                reason = (f"{recorder} acknowledged the bag up to step {self.recorded} of {self.step} "
+                          f"within {wait_s:g} s: the bag may be incomplete" + (f" ({reason})" if reason else ""))
+        return ClockResult(ok, self.step, self.t_ns, time.monotonic() - wall0, reason, code,
+                           self.recorded, tuple(tuple(s) for s in self.segments))
 
     def _failed_names(self):
         return {name for (name, _, _), r in self._reports.items() if r.status == proto.ERROR}
@@ -153,6 +216,7 @@ class LockstepClock:
         while self.t_ns < cfg.duration_ns and not self.stop_requested:
             if self.paused or self.budget == 0:
                 self._flush_clock()
+                self.heartbeat(self.step, self.t_ns)
                 self.bus.spin(0.05)
                 continue
             dt_ns = min(dt_ns, cfg.duration_ns - self.t_ns)
@@ -163,7 +227,7 @@ class LockstepClock:
                 self._flush_clock()
                 lag = self.t_ns / NS_PER_S / cfg.real_time_factor - (time.monotonic() - wall0)
                 if lag > 0:
-                    time.sleep(lag)
+                    self._wait(lambda: False, lag)   # paced: keep answering (and beating) meanwhile
             now = time.monotonic()
             if origin is None:
                 origin = (now, self.t_ns)
@@ -178,6 +242,7 @@ class LockstepClock:
         """Run one step to convergence; returns the dt for the next step."""
         step, t_next = self.step + 1, self.t_ns + dt_ns
         names = self.config.participants
+        self._wait_for_recorder(step)
         for iteration in range(self.config.max_iterations):
             self._announce(step, iteration, t_next, dt_ns)
             keys = [(name, step, iteration) for name in names]
@@ -194,11 +259,39 @@ class LockstepClock:
             if all(r.status == proto.FINAL for r in reports):
                 self.step, self.t_ns = step, t_next
                 self._clock_due = True
+                add_step(self.segments, dt_ns)
                 requests = [r.dt_max_ns for r in reports if r.dt_max_ns > 0]
                 return min([self.config.dt_ns] + requests)
         again = ", ".join(r.name for r in reports if r.status == proto.AGAIN)
         raise RunFailed(f"step {step}: not converged after {self.config.max_iterations} iterations "
                         f"(still iterating: {again}); raise lockstep_clock.max_iterations or reduce dt", 5)
+
+
+    def _wait_for_recorder(self, step):
+        """Step ``step`` may start once the recorder has acknowledged step - 1 - window."""
+        recorder = self.config.recorder
+        if not recorder:
+            return
+        behind = step - 1 - self.config.window_steps
+        if self.recorded >= behind:
+            return
+        self._flush_clock()   # the recorder may be waiting for the last step's /clock
+        if not self._wait(lambda: self.recorded >= behind, self.config.step_timeout_s):
+            raise RunFailed(f"step {step}: no acknowledgement within {self.config.step_timeout_s:g} s from: "
+                            f"{recorder} (bag written up to step {self.recorded}; the clock runs at most "
+                            f"{self.config.window_steps} steps ahead of it)", 4)
+
+
+def add_step(segments, dt_ns):
+    """Append one step of ``dt_ns`` to ``segments`` (a list of ``[dt_ns, count]``), in place."""
+    if segments and segments[-1][0] == dt_ns:
+        segments[-1][1] += 1
+    else:
+        segments.append([dt_ns, 1])
+
+
+def _no_heartbeat(step, t_ns):
+    pass
 
 
 def _stderr_progress(step, t_ns, duration_ns, wall_s, eta_s):
@@ -225,6 +318,10 @@ def clock_schema():
         Field("advance_steps", "int", 1, minimum=1, doc="steps per lockstep/advance call"),
         Field("observers", "list_str", [], doc="nodes that must be ready before start (the recorder)"),
         Field("result_path", "str", "", doc="file the clock node writes its result to (launcher)"),
+        Field("recorder", "str", "", doc="node whose bag acknowledgements the clock waits for (launcher)"),
+        Field("record_window_steps", "int", 16, minimum=1,
+              doc="steps the clock may run ahead of the recorder's acknowledgement"),
+        Field("heartbeat_path", "str", "", doc="file the clock node touches while alive (launcher's watchdog)"),
     ))
 
 
@@ -239,4 +336,4 @@ def clock_config(params):
     return ClockConfig(tuple(cfg["participants"]), max(1, s_to_ns(cfg["dt_us"] * 1e-6)),
                        s_to_ns(cfg["duration_ms"] * S_PER_MS), tuple(observers), cfg["max_iterations"],
                        cfg["start_timeout_s"], cfg["step_timeout_s"], cfg["real_time_factor"],
-                       cfg["progress_interval_s"]), cfg
+                       cfg["progress_interval_s"], cfg["recorder"], cfg["record_window_steps"]), cfg

@@ -45,6 +45,7 @@ class ParticipantRuntime:
         self.started = False
         self.finished = False
         self.failed = False
+        self.failure = ""   # the error text of a failure ("Type: message")
         self._inputs = {}
         bus.subscribe(proto.TICK_TOPIC, proto.Int64MultiArray, self._on_tick)
         for data_name in component.inputs:
@@ -135,5 +136,6 @@ class ParticipantRuntime:
         LOG.debug("participant %s failed", self.name, exc_info=True)
         self.failed = True
         self.finished = True
+        self.failure = f"step {tick.step}: {type(exc).__name__}: {exc}"
         self._report(proto.Report(self.name, tick.step, tick.iteration, tick.t_ns, proto.ERROR,
                                   message=f"{type(exc).__name__}: {exc}"))

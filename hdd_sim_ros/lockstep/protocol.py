@@ -16,7 +16,11 @@ but the common interfaces:
 ``lockstep/report`` (diagnostic_msgs/DiagnosticStatus), participants -> clock
     the out-of-step reports: ``name`` = participant, ``level`` OK/ERROR, ``message`` =
     human text (the error), ``values`` = step, iteration, t_ns, status (``ready``,
-    ``error``, ``stopped``) and ``dt_max_ns``.
+    ``error``, ``stopped``, ``recorded``) and ``dt_max_ns``.
+    ``recorded`` comes from the recorder: ``step`` is the last step whose messages on every
+    per-step topic are written to the bag (:mod:`hdd_sim_ros.bag.completeness`). The clock
+    runs at most ``record_window_steps`` steps ahead of it and calls a run finished only
+    once it covers the last step.
 
 A tick for step s+1 (or a stop) tells every participant that step s is final: that is when
 it commits its state and publishes its user-facing outputs (JointState, WrenchStamped,
@@ -38,9 +42,14 @@ DATA_PREFIX = "lockstep/data/"
 CMD_STEP = 0
 CMD_STOP = 1
 
-READY, FINAL, AGAIN, ERROR, STOPPED = "ready", "final", "again", "error", "stopped"
+HISTORY_DEPTH = 1000
+"""Messages per topic kept for a late or slow reader (publishers and subscribers of the run,
+the recorder's included): with KEEP_LAST a reader more than this many messages behind loses
+the oldest ones, so the clock never runs further ahead of the recorder than that allows."""
+
+READY, FINAL, AGAIN, ERROR, STOPPED, RECORDED = "ready", "final", "again", "error", "stopped", "recorded"
 _LEVEL = {READY: DiagnosticStatus.OK, FINAL: DiagnosticStatus.OK, AGAIN: DiagnosticStatus.WARN,
-          ERROR: DiagnosticStatus.ERROR, STOPPED: DiagnosticStatus.OK}
+          ERROR: DiagnosticStatus.ERROR, STOPPED: DiagnosticStatus.OK, RECORDED: DiagnosticStatus.OK}
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,14 @@ import time
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from hdd_sim_ros.lockstep.protocol import HISTORY_DEPTH
+
 SENSOR_QOS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.BEST_EFFORT,
                         durability=DurabilityPolicy.VOLATILE)
 """External sensor streams (a lab accelerometer): matches reliable and best-effort publishers."""
 
 LOCKSTEP_QOS = QoSProfile(
-    depth=1000,
+    depth=HISTORY_DEPTH,
     history=HistoryPolicy.KEEP_LAST,
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,

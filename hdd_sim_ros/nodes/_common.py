@@ -36,7 +36,7 @@ def parse_help(name, description, argv):
 
 
 class NodeProcess:
-    """One rclpy node with its executor and bus; SIGINT/SIGTERM set ``stop``."""
+    """One rclpy node with its executor and bus; SIGINT/SIGTERM/SIGHUP set ``stop``."""
 
     def __init__(self, name, argv):
         os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", DDS_TRANSPORTS)
@@ -44,6 +44,7 @@ class NodeProcess:
         self.stop = False
         signal.signal(signal.SIGINT, self._on_signal)
         signal.signal(signal.SIGTERM, self._on_signal)
+        signal.signal(signal.SIGHUP, self._on_signal)
         faulthandler.register(signal.SIGUSR1)  # `kill -USR1 <pid>` prints every thread's stack (stuck node)
         self.node = Node(name, allow_undeclared_parameters=True,
                          automatically_declare_parameters_from_overrides=True)
@@ -60,10 +61,13 @@ class NodeProcess:
     def params(self):
         return {k: v.value for k, v in self.node.get_parameters_by_prefix("").items()}
 
-    def flush(self, timeout_s=0.5):
-        """Wait until peers acknowledged what we published (before the process exits)."""
+    def flush(self, timeout_s=0.5, beat=None):
+        """Wait until peers acknowledged what we published (before the process exits);
+        ``beat()`` between publishers (the clock's heartbeat)."""
         from rclpy.duration import Duration
         for pub in self.node.publishers:
+            if beat is not None:
+                beat()
             try:
                 pub.wait_for_all_acked(Duration(seconds=timeout_s))
             except Exception:  # a publisher without reliable readers: nothing to wait for
@@ -84,8 +88,26 @@ class NodeProcess:
         faulthandler.cancel_dump_traceback_later()
 
 
+FAILURE_ENV = "HDD_SIM_FAILURE_DIR"
+"""Folder (set by the launcher) where a failing node leaves ``<name>.failure``: its own error
+text, so the user reads it in the run's summary, not only "exited with code 1"."""
+
+
+def leave_failure(name, message):
+    """Write ``message`` (one line) to ``$HDD_SIM_FAILURE_DIR/<name>.failure`` if set."""
+    folder = os.environ.get(FAILURE_ENV)
+    if not folder:
+        return
+    try:
+        with open(os.path.join(folder, f"{name}.failure"), "w") as fh:
+            fh.write(" ".join(str(message).split()) + "\n")
+    except OSError:
+        pass
+
+
 def fail(name, message, code=2):
     print(f"{name}: {message}", file=sys.stderr, flush=True)
+    leave_failure(name, message)
     return code
 
 
@@ -114,6 +136,12 @@ def run_participant(component_cls, argv=None):
         while not runtime.finished and not proc.stop:
             proc.bus.spin(0.1)
         proc.flush()
-        return 1 if runtime.failed else 0
+        if runtime.failed:
+            leave_failure(name, runtime.failure)
+            return 1
+        return 0
+    except Exception as exc:   # anything else: its text reaches the launcher, the traceback stderr
+        leave_failure(name, f"{type(exc).__name__}: {exc}")
+        raise
     finally:
         proc.shutdown()

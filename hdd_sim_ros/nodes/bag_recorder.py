@@ -1,7 +1,10 @@
 """``ros2 run hdd_sim_ros bag_recorder``: records every topic of the run's namespace and its
-/clock to a rosbag2 bag (split MCAP files, readable at every moment); SIGINT/SIGTERM close it."""
+/clock to a rosbag2 bag (split MCAP files, readable at every moment) and acknowledges to the
+clock the steps it has written (``lockstep/report``, status ``recorded``); SIGINT/SIGTERM/SIGHUP
+close it once what is in flight has been written."""
 import importlib
 import sys
+import time
 
 from hdd_sim_ros.lockstep.protocol import READY, REPORT_TOPIC, Report, encode_report
 from hdd_sim_ros.lockstep.ros_bus import LOCKSTEP_QOS
@@ -11,10 +14,30 @@ from hdd_sim_ros.scenario import ScenarioError
 NAME = "bag_recorder"
 IGNORED = ("/rosout", "/parameter_events")
 
+ACK_TIMER_S = 0.02
+"""A step completed between strides is acknowledged within this long (the clock may be
+waiting for it: a paused run, the last steps)."""
+
+DRAIN_IDLE_S = 0.1
+"""On stop: write what arrives until nothing has come for this long ..."""
+
+DRAIN_MAX_S = 3.0
+"""... or for at most this long."""
+
 
 def message_class(type_name):
     package, _, name = type_name.split("/")
     return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
+def drain(proc, recorder, idle_s=DRAIN_IDLE_S, max_s=DRAIN_MAX_S):
+    """Handle what is still in flight: spin until ``idle_s`` passes with nothing new written."""
+    deadline = time.monotonic() + max_s
+    while time.monotonic() < deadline:
+        before = recorder.count
+        proc.executor.spin_once(timeout_sec=idle_s)
+        if recorder.count == before:
+            return
 
 
 def main(args=None):
@@ -22,15 +45,16 @@ def main(args=None):
     proc = NodeProcess(NAME, argv)
     recorder = None
     try:
-        from hdd_sim_ros.recorder import SCHEMA, Recorder
+        from hdd_sim_ros.recorder import SCHEMA, Recorder, ack_report
+        namespace = proc.node.get_namespace().rstrip("/")
         try:
             cfg = SCHEMA.parse(proc.params())
             if not cfg["bag_path"]:
                 raise ScenarioError("bag_recorder.bag_path: required (-p bag_path:=bags/my_run)")
-            recorder = Recorder(cfg["bag_path"], cfg)
+            recorder = Recorder(cfg["bag_path"], cfg, namespace,
+                                ack=lambda step: proc.bus.publish(REPORT_TOPIC, ack_report(step)))
         except ValueError as exc:
             return fail(NAME, exc)
-        namespace = proc.node.get_namespace().rstrip("/")
         clock_topic = proc.node.resolve_topic_name("/clock")
         subscribed = set()
 
@@ -54,10 +78,10 @@ def main(args=None):
         proc.node.create_timer(0.1, discover)
         discover()
         proc.node.create_timer(0.25, ready)
+        proc.node.create_timer(ACK_TIMER_S, lambda: recorder.acknowledge(force=True))
         while not proc.stop:
             proc.executor.spin_once(timeout_sec=0.1)
-        for _ in range(5):  # drain what is still in flight
-            proc.executor.spin_once(timeout_sec=0.05)
+        drain(proc, recorder)
         return 0
     finally:
         if recorder is not None:

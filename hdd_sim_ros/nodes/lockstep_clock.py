@@ -1,7 +1,9 @@
 """``ros2 run hdd_sim_ros lockstep_clock``: owns simulated time, publishes /clock, advances the
 participants in lockstep; services lockstep/start, lockstep/pause, lockstep/advance and
 lockstep/stop (std_srvs/Trigger) for lab tools."""
+import os
 import sys
+import time
 
 import yaml
 from std_srvs.srv import Trigger
@@ -38,6 +40,39 @@ def _services(node, clock, advance_steps):
         node.create_service(Trigger, f"lockstep/{name}", handler(action))
 
 
+HEARTBEAT_INTERVAL_S = 0.25
+"""How often the clock rewrites its heartbeat file (the launcher's watchdog reads its age)."""
+
+
+def heartbeat(path, interval_s=HEARTBEAT_INTERVAL_S):
+    """A ``beat(step, t_ns)`` that rewrites ``path`` with "step t_ns" at most every ``interval_s``."""
+    if not path:
+        return None
+    last = [float("-inf")]
+
+    def beat(step, t_ns):
+        now = time.monotonic()
+        if now - last[0] >= interval_s:
+            last[0] = now
+            try:
+                with open(path, "w") as fh:
+                    fh.write(f"{step} {t_ns}\n")
+            except OSError:
+                pass
+    return beat
+
+
+def write_result(path, result):
+    """The clock's result as YAML (read by the launcher), written whole or not at all."""
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as fh:
+        yaml.safe_dump({"ok": result.ok, "steps": result.steps, "t_ns": result.t_ns,
+                        "wall_time_s": result.wall_time_s, "reason": result.reason, "exit_code": result.exit_code,
+                        "recorded_step": result.recorded_step,
+                        "segments": [list(s) for s in result.segments]}, fh)
+    os.replace(tmp, path)
+
+
 def main(args=None):
     argv = parse_help(NAME, __doc__, args)
     proc = NodeProcess(NAME, argv)
@@ -50,7 +85,8 @@ def main(args=None):
         from std_msgs.msg import Int64MultiArray
         proc.bus.advertise("clock", Clock)  # the recorder waits until it sees every topic
         proc.bus.advertise(TICK_TOPIC, Int64MultiArray)
-        clock = LockstepClock(proc.bus, config)
+        clock = LockstepClock(proc.bus, config, heartbeat=heartbeat(params["heartbeat_path"]))
+        clock.heartbeat(0, 0)
         clock.paused = not params["autostart"]
         _services(proc.node, clock, params["advance_steps"])
         original_spin = proc.bus.spin
@@ -61,11 +97,9 @@ def main(args=None):
             original_spin(timeout_s)
         proc.bus.spin = spin
         result = clock.run()
-        proc.flush()
-        if params["result_path"]:
-            with open(params["result_path"], "w") as fh:
-                yaml.safe_dump({"ok": result.ok, "steps": result.steps, "t_ns": result.t_ns,
-                                "wall_time_s": result.wall_time_s, "reason": result.reason}, fh)
+        if params["result_path"]:   # before the flush: the recorder has acknowledged the run already
+            write_result(params["result_path"], result)
+        proc.flush(beat=lambda: clock.heartbeat(clock.step, clock.t_ns))
         if not result.ok:
             return fail(NAME, result.reason, result.exit_code)
         return 0
