@@ -8,12 +8,14 @@ metadata.yaml) and ``scenario.yaml``, the resolved scenario that produced it.
 Supervision (processes layout):
 
 1. every node is watched: one that exits before the clock stops the run, named, with its own
-   failure text (``<node>.failure`` in the launch folder) when it wrote one;
+   failure text (``<node>.failure`` in the launch folder) when it wrote one; so does one that
+   stays stopped (SIGSTOP, process state ``T``) for :data:`STOPPED_GRACE_S`;
 2. the clock beats a heartbeat file while it waits and steps; no beat for
    :data:`CLOCK_WATCHDOG_S` (a SIGSTOP, a hang) stops the run naming it; participants and
    recorder are watched by the clock (step and acknowledgement timeouts);
-3. stopping: the clock is asked first (SIGINT, and SIGCONT in case it was stopped) so it
-   ends the lockstep, waits for the recorder and writes its result with the real step count;
+3. stopping: every node is resumed (SIGCONT: a stopped recorder must take what the others
+   still hold for it before they exit); the clock is asked first (SIGINT) so it ends the
+   lockstep, waits for the recorder and writes its result with the real step count;
    then every other node; whatever does not exit within the grace is killed; every process is
    reaped. Children get SIGTERM if the launcher itself dies (PR_SET_PDEATHSIG).
 4. SIGINT, SIGTERM and SIGHUP (:class:`StopSignals`) stop the run that way and it exits
@@ -48,6 +50,9 @@ CLOCK_WATCHDOG_S = 4.0
 
 CLOCK_FIRST_BEAT_S = 60.0
 """Longest a clock process may take to start and beat for the first time."""
+
+STOPPED_GRACE_S = 1.0
+"""Longest a node may stay stopped (SIGSTOP) before the run is stopped naming it."""
 
 CLOCK_STOP_S = 6.0
 """Longest the clock may take to end a stopped run (stop answers, recorder, result)."""
@@ -394,6 +399,7 @@ def _watch(procs, heartbeat=None, signals=None, work=None):
     failure text when it left one.
     """
     stopped_at = {}
+    frozen_since = {}
     started = time.monotonic()
     while True:
         if signals is not None and signals.first is not None:
@@ -413,12 +419,15 @@ def _watch(procs, heartbeat=None, signals=None, work=None):
             if text:
                 return f"node {name} failed: {text} ({_exit_text(proc)}); run stopped"
             return f"node {name} exited unexpectedly ({_exit_text(proc)}); run stopped"
+        for name, proc in procs.items():
+            if getattr(proc, "pid", None) is None or _process_state(proc.pid) != "T":
+                frozen_since.pop(name, None)
+            elif now - frozen_since.setdefault(name, now) > STOPPED_GRACE_S:
+                return f"node {name} stalled: process stopped (SIGSTOP) for {now - frozen_since[name]:.1f} s; run stopped"
         if heartbeat:
             stale = _stale_heartbeat(heartbeat, started)
             if stale:
-                state = _process_state(clock.pid)
-                how = " (process stopped, SIGSTOP?)" if state == "T" else ""
-                return f"node {CLOCK} stalled: {stale}{how}; run stopped"
+                return f"node {CLOCK} stalled: {stale}; run stopped"
         time.sleep(0.05)
 
 
@@ -463,6 +472,8 @@ def _stop_all(procs, grace_s, signals=None, result_path=None):
             _signal(procs[name], signal.SIGINT)
             _signal(procs[name], signal.SIGCONT)   # a stopped (SIGSTOP) node must wake to see it
 
+    for proc in procs.values():
+        _signal(proc, signal.SIGCONT)
     others = [n for n in procs if n not in (CLOCK, RECORDER)]
     forced_at = len(signals.received) if signals is not None else 0
     forced_at = max(forced_at, 1)   # a first signal is the clean stop; a second one forces

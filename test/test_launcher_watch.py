@@ -40,3 +40,29 @@ def test_clean_exit_without_the_clock_finishing_is_named_after_the_wrap_up(monke
     monkeypatch.setattr(launcher, "CLOCK_WRAP_UP_S", 0.3)
     procs = {"ramp_contact_monitor": FakeProc(0.0), launcher.CLOCK: FakeProc(60.0)}
     assert "ramp_contact_monitor exited unexpectedly (exit code 0)" in launcher._watch(procs)
+
+
+def test_clock_without_heartbeat_is_named_stalled(tmp_path, monkeypatch):
+    """A clock that stops beating (hung, or SIGSTOP before the state check sees it) stops the run."""
+    monkeypatch.setattr(launcher, "CLOCK_WATCHDOG_S", 0.3)
+    beat = tmp_path / "beat"
+    beat.write_text("12 12000\n")
+    procs = {"shock_generator": FakeProc(60.0), launcher.CLOCK: FakeProc(60.0)}
+    t0 = time.monotonic()
+    reason = launcher._watch(procs, heartbeat=beat)
+    assert "lockstep_clock stalled: no heartbeat for" in reason
+    assert time.monotonic() - t0 < 2.0
+
+
+def test_stopped_process_is_named_after_the_grace(monkeypatch):
+    import signal
+    import subprocess
+    monkeypatch.setattr(launcher, "STOPPED_GRACE_S", 0.2)
+    sleeper = subprocess.Popen(["sleep", "60"])
+    try:
+        sleeper.send_signal(signal.SIGSTOP)
+        procs = {"ramp_contact_monitor": sleeper, launcher.CLOCK: FakeProc(60.0)}
+        assert "ramp_contact_monitor stalled: process stopped (SIGSTOP)" in launcher._watch(procs)
+    finally:
+        sleeper.kill()
+        sleeper.wait()

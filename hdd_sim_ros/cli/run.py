@@ -82,12 +82,13 @@ def _run(args, signals):
             if args.plots is not None:
                 from hdd_sim_ros.plots import write_plots
                 out["plots"] = [str(p) for p in write_plots(bag / "bag", Path(args.plots or bag))]
+    headline = "ok" if result.ok else ("INTERRUPTED" if out["exit_code"] >= launcher.SIGNAL_EXIT_BASE else "FAILED")
     if not result.ok:
-        print(f"hdd-sim run: FAILED: {result.reason}", file=sys.stderr)
+        print(f"hdd-sim run: {headline}: {result.reason}", file=sys.stderr)
     if args.json:
         print(json.dumps(out))
     else:
-        print(f"{'ok' if result.ok else 'FAILED'}: {result.steps} steps, {result.sim_time_s * 1e3:.4f} ms simulated "
+        print(f"{headline}: {result.steps} steps, {result.sim_time_s * 1e3:.4f} ms simulated "
               f"in {result.wall_time_s:.2f} s; bag {out['bag']}")
         if result.bag_note:
             print(f"  {result.bag_note}")
