@@ -17,7 +17,8 @@ Supervision (processes layout):
    still hold for it before they exit); the clock is asked first (SIGINT) so it ends the
    lockstep, waits for the recorder and writes its result with the real step count;
    then every other node; whatever does not exit within the grace is killed; every process is
-   reaped. Children get SIGTERM if the launcher itself dies (PR_SET_PDEATHSIG).
+   reaped. Nodes get SIGTERM if the launcher itself dies (they set PR_SET_PDEATHSIG,
+   ``hdd_sim_ros.nodes._common``, given the launcher's pid in :data:`LAUNCHER_ENV`).
 4. SIGINT, SIGTERM and SIGHUP (:class:`StopSignals`) stop the run that way and it exits
    ``128 + signal``; a second SIGINT kills all nodes but the recorder at once (the recorder
    still closes the bag within the grace; a third signal kills it too).
@@ -60,6 +61,9 @@ CLOCK_STOP_S = 6.0
 FAILURE_ENV = "HDD_SIM_FAILURE_DIR"
 """Folder where a node writes ``<name>.failure``: its own error text, read by the launcher
 (the same name as ``hdd_sim_ros.nodes._common.FAILURE_ENV``, not imported: it needs rclpy)."""
+
+LAUNCHER_ENV = "HDD_SIM_LAUNCHER_PID"
+"""The launcher's pid, for its nodes to die with it (same name as in ``nodes._common``)."""
 
 SIGNAL_EXIT_BASE = 128
 """An interrupted run exits 128 + signal number (130 SIGINT, 143 SIGTERM, 129 SIGHUP)."""
@@ -269,15 +273,6 @@ def node_command(name, params_file, namespace, extra=()):
             "-r", f"__ns:={ns}", "-r", f"/clock:={clock_topic}", *extra]
 
 
-def _die_with_launcher():
-    """In the child before exec: SIGTERM when the launcher dies, whatever kills it (Linux)."""
-    try:
-        import ctypes
-        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))   # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        pass
-
-
 def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, signals=None):
     """Every node in its own OS process; returns when the clock finishes or the run is stopped."""
     cfg, components = checked or check(scenario)
@@ -291,6 +286,7 @@ def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, sign
     env.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 200 + 10))
     env["PYTHONUNBUFFERED"] = "1"
     env[FAILURE_ENV] = str(work)
+    env[LAUNCHER_ENV] = str(os.getpid())
     names = [RECORDER, *cfg.participants, CLOCK]
     rec = _recorder_params(scenario, components, cfg)
     result_path, heartbeat = work / "clock_result.yaml", work / "clock_heartbeat"
@@ -298,6 +294,7 @@ def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, sign
     procs = {}
     wall0 = time.monotonic()
     failure = ""
+    signals.immediate = False   # from here on a signal is a clean stop (_watch sees it at once)
     try:
         for name in names:
             extra = ()
@@ -309,12 +306,9 @@ def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, sign
                 extra = ("-p", f"observers:=[{RECORDER}]", "-p", f"result_path:={result_path}",
                          "-p", f"recorder:={RECORDER}", "-p", f"heartbeat_path:={heartbeat}")
             procs[name] = subprocess.Popen(node_command(name, params_file, namespace, extra), env=env,
-                                           stdin=subprocess.DEVNULL, start_new_session=True,
-                                           preexec_fn=_die_with_launcher)
-        signals.immediate = False
+                                           stdin=subprocess.DEVNULL, start_new_session=True)
         failure = _watch(procs, heartbeat, signals, work)
     finally:
-        signals.immediate = False
         _stop_all(procs, stop_grace_s, signals, result_path)
         signals.immediate = True
     wall = time.monotonic() - wall0
@@ -357,9 +351,9 @@ def _segments_from_bag(bag, namespace):
             times = sorted({t for _, t in b.timestamps([topic] if topic in b.topics else [])})
     except ValueError:
         return ()
+    from hdd_sim_ros.lockstep.clock import add_step
     segments = []
     for before, after in zip(times, times[1:]):
-        from hdd_sim_ros.lockstep.clock import add_step
         add_step(segments, after - before)
     return tuple(tuple(s) for s in segments)
 
@@ -405,8 +399,9 @@ def _watch(procs, heartbeat=None, signals=None, work=None):
         if signals is not None and signals.first is not None:
             return signals.reason("?")
         clock = procs[CLOCK]
+        finished = work is not None and (Path(work) / "clock_result.yaml").exists()
         if clock.poll() is not None:
-            if not heartbeat or (work is not None and (Path(work) / "clock_result.yaml").exists()):
+            if not heartbeat or finished:
                 return ""
             return f"node {CLOCK} exited unexpectedly ({_exit_text(clock)}); run stopped"
         now = time.monotonic()
@@ -424,7 +419,7 @@ def _watch(procs, heartbeat=None, signals=None, work=None):
                 frozen_since.pop(name, None)
             elif now - frozen_since.setdefault(name, now) > STOPPED_GRACE_S:
                 return f"node {name} stalled: process stopped (SIGSTOP) for {now - frozen_since[name]:.1f} s; run stopped"
-        if heartbeat:
+        if heartbeat and not finished:   # a finished clock tearing down no longer beats
             stale = _stale_heartbeat(heartbeat, started)
             if stale:
                 return f"node {CLOCK} stalled: {stale}; run stopped"

@@ -103,6 +103,8 @@ def test_dead_or_stalled_node_stops_the_run_naming_it(tmp_path, node, sig):
         t_fault = time.monotonic()
         result, err = finish(run)
         stopped_after = time.monotonic() - t_fault
+        print(f"{node} {sig.name}: run exited {stopped_after:.2f} s after the fault; "
+              f"steps {result['steps']}, bag {result['bag_steps']}: {result['reason']}")
     finally:
         for pid in pids.values():   # never leave a stopped or running node to later tests
             if left_behind({"x": pid}, namespace):

@@ -22,6 +22,25 @@ SHUTDOWN_WATCHDOG_S = 5.0
 """Longest a node's ROS teardown may take before the process is ended (exit code 1)."""
 
 
+LAUNCHER_ENV = "HDD_SIM_LAUNCHER_PID"
+"""Set by the launcher to its pid: its nodes stop (SIGTERM) when it dies, however it dies."""
+
+
+def die_with_launcher(proc):
+    """Ask the kernel for SIGTERM when the launcher dies (PR_SET_PDEATHSIG, Linux); if it is
+    gone already, stop at once."""
+    launcher = os.environ.get(LAUNCHER_ENV)
+    if not launcher:
+        return
+    try:
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))   # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != int(launcher):
+        proc.stop = True
+
+
 def parse_help(name, description, argv):
     """Answer --help without starting ROS; return argv for rclpy."""
     argv = list(sys.argv if argv is None else argv)
@@ -45,6 +64,7 @@ class NodeProcess:
         signal.signal(signal.SIGINT, self._on_signal)
         signal.signal(signal.SIGTERM, self._on_signal)
         signal.signal(signal.SIGHUP, self._on_signal)
+        die_with_launcher(self)
         faulthandler.register(signal.SIGUSR1)  # `kill -USR1 <pid>` prints every thread's stack (stuck node)
         self.node = Node(name, allow_undeclared_parameters=True,
                          automatically_declare_parameters_from_overrides=True)

@@ -8,7 +8,7 @@ import time
 
 from hdd_sim_ros.lockstep.protocol import READY, REPORT_TOPIC, Report, encode_report
 from hdd_sim_ros.lockstep.ros_bus import LOCKSTEP_QOS
-from hdd_sim_ros.nodes._common import NodeProcess, fail, parse_help
+from hdd_sim_ros.nodes._common import NodeProcess, fail, leave_failure, parse_help
 from hdd_sim_ros.scenario import ScenarioError
 
 NAME = "bag_recorder"
@@ -83,6 +83,9 @@ def main(args=None):
             proc.executor.spin_once(timeout_sec=0.1)
         drain(proc, recorder)
         return 0
+    except Exception as exc:   # its text reaches the launcher; the traceback goes to stderr
+        leave_failure(NAME, f"{type(exc).__name__}: {exc}")
+        raise
     finally:
         if recorder is not None:
             recorder.close()

@@ -10,7 +10,7 @@ from std_srvs.srv import Trigger
 
 from hdd_sim_ros.lockstep.clock import LockstepClock, clock_config
 from hdd_sim_ros.lockstep.protocol import TICK_TOPIC
-from hdd_sim_ros.nodes._common import NodeProcess, fail, parse_help
+from hdd_sim_ros.nodes._common import NodeProcess, fail, leave_failure, parse_help
 
 NAME = "lockstep_clock"
 
@@ -103,6 +103,9 @@ def main(args=None):
         if not result.ok:
             return fail(NAME, result.reason, result.exit_code)
         return 0
+    except Exception as exc:   # its text reaches the launcher; the traceback goes to stderr
+        leave_failure(NAME, f"{type(exc).__name__}: {exc}")
+        raise
     finally:
         proc.shutdown()
 
