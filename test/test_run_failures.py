@@ -118,10 +118,11 @@ def test_dead_or_stalled_node_stops_the_run_naming_it(tmp_path, node, sig):
     summary = summarize(bag)
     assert summary["steps"] >= result["bag_steps"] >= 0
     if node != "bag_recorder" or sig == signal.SIGSTOP:
-        # the recorder was alive (or woken up) to write everything the clock finished, but the
-        # outputs of the last step of a participant that died are never published
-        assert result["bag_steps"] >= result["steps"] - 1, result
-        assert summary["steps"] >= result["steps"] - 1
+        # the recorder was alive (or woken up) to write everything the clock finished, but a
+        # participant killed after sending its data for step n and before its outputs of step
+        # n - 1 (participant.py sends the data first) never publishes those of n - 1 and n
+        assert result["bag_steps"] >= result["steps"] - 2, result
+        assert summary["steps"] >= result["steps"] - 2
     else:   # a killed recorder loses its open split (bag/writer.py), never the closed ones
         assert summary["steps"] <= result["steps"]
     # nothing of the step that never finished was committed to the outputs

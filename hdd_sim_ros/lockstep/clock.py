@@ -183,6 +183,8 @@ class LockstepClock:
             self.wait_ready()
             self._publish_clock()
             self._loop(wall0)
+            if self.stop_requested:   # between two steps
+                raise StopRequested()
         except StopRequested:
             reason = f"stopped on request after step {self.step}"
         except RunFailed as failure:
