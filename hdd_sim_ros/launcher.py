@@ -20,7 +20,7 @@ Supervision (processes layout):
    reaped. Nodes get SIGTERM if the launcher itself dies (they set PR_SET_PDEATHSIG,
    ``hdd_sim_ros.nodes._common``, given the launcher's pid in :data:`LAUNCHER_ENV`).
 4. SIGINT, SIGTERM and SIGHUP (:class:`StopSignals`) stop the run that way and it exits
-   ``128 + signal``; a second SIGINT kills all nodes but the recorder at once (the recorder
+   ``128 + signal``; a second signal (Ctrl-C again) kills all nodes but the recorder at once (the recorder
    still closes the bag within the grace; a third signal kills it too).
 
 After either layout the launcher counts the bag's messages per per-step topic against the
@@ -82,7 +82,7 @@ class StopSignals:
 
     ``immediate`` (set up phase): a signal raises :class:`Interrupted` at once. Otherwise the
     first signal is only noted (``received``) and ``on_stop`` callbacks run; the run polls it
-    and stops cleanly. A second SIGINT is ``forced``; with ``raise_when_forced`` it raises
+    and stops cleanly. A second signal is ``forced``; with ``raise_when_forced`` it raises
     :class:`Interrupted` (the single layout, where nothing else could end the loop).
     """
 
