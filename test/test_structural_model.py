@@ -359,13 +359,23 @@ def test_lumped_model_has_rayleigh_damping_of_eq_2_11():
 
 @pytest.mark.parametrize(
     "field,value",
-    [("arm_tip_mass_kg", -1e-6), ("air_bearing_stiffness_n_m", 0.0), ("disk_thickness_m", -1.0),
+    [("arm_tip_mass_kg", -1e-6), ("air_bearing_stiffness_n_m", -1.0), ("disk_thickness_m", -1.0),
      ("disk_density_kg_m3", float("nan")), ("haa_first_bending_hz", 0.0), ("damping_ratio_1", -0.01),
      ("disk_poisson_ratio", 0.6), ("gimbal_stiffness_n_m", "stiff")],
 )
 def test_lumped_params_reject_non_physical_values_naming_the_field(field, value):
     with pytest.raises(ValueError, match=field):
         LumpedDriveParams(**{field: value})
+
+
+def test_lumped_film_spring_may_be_zero_when_the_film_is_coupled_from_outside():
+    """air_bearing_stiffness_n_m = 0: no film spring (the coupled op-shock's film replaces it).
+    The slider then hangs on the gimbal alone, and the HAA's first bending is the unloaded
+    component's 472 Hz of the reference's Table 3.1 (by construction of k_arm), the disk's
+    umbrella mode its 1043 Hz."""
+    from hdd_sim_ros.core.structure.structural_model import modal_frequencies_hz
+    f = modal_frequencies_hz(build_lumped_model(LumpedDriveParams(air_bearing_stiffness_n_m=0.0)), 2)
+    assert f[0] == pytest.approx(472.0, rel=1e-6) and f[1] == pytest.approx(1043.0, rel=1e-3)
 
 
 def test_lumped_params_reject_slider_outside_disk():
