@@ -22,6 +22,22 @@ derivative. :class:`TransientFilm` does that on the transient Reynolds equation
 ``Q_static`` are the loads of the steady flight the film starts from: they balance the
 suspension's preload and torques, so a structure loaded with ``Q - Q_static`` is at rest
 at the steady attitude.
+
+From contact to large gaps (issue 9, items 4 and 8):
+
+* pulled micrometres away the film stays valid (the pressure returns to ambient and the
+  loads to ~0); there is no upper limit on the gap;
+* at and past contact the Reynolds step sees the floored gap ``max(h, gap_floor_m)``
+  (:mod:`..reynolds.gap_floor`) and a contact pressure acts where the gap is below the
+  floor: the design's Greenwood-Williamson asperity contact when ``forces.contact`` is on
+  (as everywhere), otherwise the stiff default law
+  :class:`..reynolds.interface_forces.PenaltyContact` (or the ``contact`` given). Both
+  are in ``Q`` and in ``dQ/dtheta`` (the contact stiffness, analytic), so a Newton
+  iteration on theta converges through contact; :class:`FilmLoads` reports the contact
+  force, the area below the floor and the contact pressure's centroid;
+* a step that cannot be taken raises :class:`FilmStepFailed` (step, attitude, residual;
+  nothing committed): cut the step and retry. ``FilmLoads.Q_noise`` is the uncertainty of
+  ``Q`` that the pressure tolerance leaves, the floor for a coupled convergence test.
 """
 from __future__ import annotations
 
@@ -29,13 +45,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hdd_sim_ros.core.airbearing.reynolds.gap_floor import GAP_FLOOR_M
 from hdd_sim_ros.core.airbearing.reynolds.grid import Grid, make_grid
-from hdd_sim_ros.core.airbearing.reynolds.transient import TransientReynolds
+from hdd_sim_ros.core.airbearing.reynolds.interface_forces import CONTACT_FLOOR_M, PenaltyContact
+from hdd_sim_ros.core.airbearing.reynolds.transient import FilmStepFailed, TransientReynolds
 from hdd_sim_ros.core.airbearing.steady.attitude import AttitudeResult, build_setup
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance
 from hdd_sim_ros.core.airbearing.steady.coupled_newton import min_gap
 
-__all__ = ["FilmLoads", "TransientFilm", "generalized_load_map"]
+__all__ = ["FilmLoads", "FilmStepFailed", "TransientFilm", "generalized_load_map", "GW_REACH_SIGMA"]
+
+GW_REACH_SIGMA = 10.0
+"""The Greenwood-Williamson contact force is reported from the sub-points closer than this
+many asperity sigmas (F_3/2(10) ~ 1e-24: nothing farther counts)."""
 
 
 @dataclass(frozen=True)
@@ -49,6 +71,12 @@ class FilmLoads:
     loads : (3,) (F, M_pitch, M_roll) about the load point, air bearing + interface forces
     min_gap_m, min_gap_xy_m : the smallest clearance and its (x, y) on the slider
     positive_force_n, negative_force_n : the film's above- and sub-ambient parts of F
+    contact_force_n : the asperity / default contact part of F (N, >= 0; 0 without contact)
+    contact_area_m2 : the area where the gap is below the contact floor (m^2)
+    contact_xy_m : the centroid (x, y) of the contact pressure (m), None without contact
+    Q_noise : (3,) the uncertainty of Q the pressure tolerance leaves (N, N m, N m): a
+        coupled convergence test on Q should not ask for less
+    floored : the Reynolds step saw the floored gap somewhere
     """
 
     theta: np.ndarray
@@ -59,6 +87,11 @@ class FilmLoads:
     min_gap_xy_m: tuple
     positive_force_n: float
     negative_force_n: float
+    contact_force_n: float = 0.0
+    contact_area_m2: float = 0.0
+    contact_xy_m: tuple | None = None
+    Q_noise: np.ndarray | None = None
+    floored: bool = False
 
 
 def generalized_load_map(length_m: float, width_m: float, x_lp_m: float, y_lp_m: float) -> np.ndarray:
@@ -80,10 +113,16 @@ class TransientFilm:
     shear_moment : the ABS shear force times the slider thickness in the moments
     exact_jacobian : refactor the pressure Jacobian for every trial's dQ/dtheta (exact
         Newton) instead of reusing the kept LU (quasi-Newton, cheaper)
+    gap_floor_m : the floor of the gap the Reynolds steps see (m; None: no floor, a trial at
+        a gap <= 0 fails)
+    contact : the contact law where ``forces`` has no asperity contact (an object with
+        ``pressure_pa(gap_m)``, ``dpressure_dgap(gap_m)`` and ``floor_m``); default
+        :class:`..reynolds.interface_forces.PenaltyContact` at the gap floor
     """
 
     def __init__(self, geometry, conditions, steady: AttitudeResult, grid=None, scheme: str = "tvd",
-                 forces=None, shear_moment: bool = False, velocity=None, exact_jacobian: bool = False):
+                 forces=None, shear_moment: bool = False, velocity=None, exact_jacobian: bool = False,
+                 gap_floor_m: float | None = GAP_FLOOR_M, contact=None):
         if grid is None:
             grid = steady.grid
         if not isinstance(grid, Grid):
@@ -96,12 +135,27 @@ class TransientFilm:
         P0 = (steady.pressure_pa / conditions.air.ambient_pa).ravel()
         self.setup = build_setup(geometry, conditions, grid, float(self.theta_s[0]), velocity=velocity, scheme=scheme)
         self.balance = ForceBalance(self.setup, conditions, geometry, forces, shear_moment, velocity)
-        self.reynolds = TransientReynolds(self.setup, conditions.omega_rad_s, self.theta_s, P0)
+        self.reynolds = TransientReynolds(self.setup, conditions.omega_rad_s, self.theta_s, P0,
+                                          gap_floor_m=gap_floor_m)
         self.R = generalized_load_map(grid.length_m, grid.width_m, self.balance.xlp, self.balance.ylp)
-        self._direct = forces is not None or (shear_moment and self.balance.thickness > 0)
+        self.forces = forces
+        self.gw = forces is not None and bool(getattr(forces, "contact", False))
+        if self.gw:
+            self.contact = None   # the design's asperity contact, inside the interface forces
+        elif contact is not None:
+            self.contact = contact
+        else:
+            self.contact = PenaltyContact(floor_m=CONTACT_FLOOR_M if gap_floor_m is None else gap_floor_m)
+        self.contact_floor_m = float(getattr(forces, "asperity_sigma_m", 0.0)) * GW_REACH_SIGMA if self.gw \
+            else float(self.contact.floor_m)
+        self._shear = bool(shear_moment and self.balance.thickness > 0)
         self.exact_jacobian = bool(exact_jacobian)
         self.ambient_pa = conditions.air.ambient_pa
         self.area = grid.cv_area_m2().ravel()
+        s = self.setup.sampling
+        self._dh = (1.0, s.cv_ax[None, None], -s.cv_ay[:, :, None, None])   # d gap/d theta at the CV sub-points
+        self._arms = (1.0, self.balance.sub_arm_x, self.balance.sub_arm_y)
+        self._noise = np.abs(self.R) @ np.abs(self.balance.wP).sum(axis=1)   # Q per unit error of P
         self.static = self.loads_at(self.theta_s, self.reynolds.P)
         self.Q_static = self.R @ self.static
         self.committed = None   # FilmLoads of the last committed step (None: the steady flight)
@@ -117,37 +171,104 @@ class TransientFilm:
         return self.reynolds.P.reshape(self.grid.ny, self.grid.nx) * self.ambient_pa
 
     def loads_at(self, theta, P) -> np.ndarray:
-        """(F, M_pitch, M_roll) of pressure P (p/p_a) at attitude theta."""
-        return self.balance.loads(P, theta)
+        """(F, M_pitch, M_roll) of pressure P (p/p_a) at attitude theta, contact included."""
+        loads = self.balance.loads(P, theta)
+        if self.contact is not None:
+            h = self.setup.sampling.cv_gap_m(*theta)
+            if h.min() < self.contact.floor_m:
+                loads = loads + self._surface_loads(self.contact.pressure_pa(h))
+        return loads
 
     def trial(self, dt_s: float, theta) -> FilmLoads:
-        """The film's loads at ``theta`` a step ``dt_s`` after the committed state."""
+        """The film's loads at ``theta`` a step ``dt_s`` after the committed state.
+
+        Raises :class:`FilmStepFailed` (nothing committed) if the step cannot be taken."""
         theta = np.asarray(theta, float)
+        if theta.shape != (3,) or not np.all(np.isfinite(theta)):
+            raise FilmStepFailed("the attitude is not three finite numbers", dt_s, np.resize(theta, 3))
         hmin, hxy = min_gap(self.setup, theta)
-        if not hmin > 0:
-            raise ValueError(f"the slider touches the disk (minimum clearance {hmin:.4g} m at "
-                             f"({hxy[0]:.4g}, {hxy[1]:.4g}) m); the film alone has no contact model")
         sol = self.reynolds.trial(dt_s, theta)
-        loads = self.loads_at(theta, sol.P)
+        loads = self.balance.loads(sol.P, theta)
         dP = self.reynolds.sensitivities(exact=self.exact_jacobian)
         dloads = self.balance.wP @ dP
-        if self._direct:   # interface forces and shear depend on the gap at fixed pressure
-            dloads = dloads + self._direct_derivative(theta, sol.P, loads)
+        h = None
+        if self.forces is not None:   # interface forces depend on the gap at fixed pressure
+            h = self.setup.sampling.cv_gap_m(*theta)
+            dloads = dloads + self._surface_derivative(np.asarray(self.forces.dpressure_dgap(h), float))
+        if self._shear:
+            dloads = dloads + self._shear_derivative(theta, sol.P)
+        contact = (0.0, 0.0, None)
+        if hmin < self.contact_floor_m:
+            h = self.setup.sampling.cv_gap_m(*theta) if h is None else h
+            below = h < (self.contact.floor_m if self.contact is not None else self.reynolds_floor_m)
+            if self.contact is not None:
+                pc = self.contact.pressure_pa(h)
+                loads = loads + self._surface_loads(pc)
+                dloads = dloads + self._surface_derivative(self.contact.dpressure_dgap(h))
+            else:
+                near = h < self.contact_floor_m
+                pc = np.zeros(h.shape)
+                pc[near] = self.forces.contact_pa(h[near])
+            contact = self._contact_summary(pc, below)
         dp = (sol.P - 1.0) * self.ambient_pa * self.area
+        noise = self._noise * (self.reynolds.tol + 4.0 * np.finfo(float).eps * float(np.max(np.abs(sol.P))))
         out = FilmLoads(theta, self.R @ loads, self.R @ dloads, loads, float(hmin), hxy,
-                        float(np.sum(np.maximum(dp, 0.0))), float(np.sum(np.minimum(dp, 0.0))))
+                        float(np.sum(np.maximum(dp, 0.0))), float(np.sum(np.minimum(dp, 0.0))),
+                        *contact, noise, bool(self.reynolds.info.floored))
         self._trial = out
         return out
 
-    def _direct_derivative(self, theta, P, loads) -> np.ndarray:
-        """(3, 3) d loads/d theta at fixed pressure, by forward differences."""
-        g = self.grid
-        steps = 1e-6 * np.array([theta[0], theta[0] / g.length_m, theta[0] / g.width_m])
+    @property
+    def reynolds_floor_m(self) -> float:
+        """The gap floor of the Reynolds steps (m; 0 without one)."""
+        return 0.0 if self.reynolds.floor is None else self.reynolds.floor.floor_m
+
+    def _surface_loads(self, p) -> np.ndarray:
+        """(F, M_pitch, M_roll) of a pressure p (Pa) on the CV sub-points, (ny, m, nx, m)."""
+        pa = p * self.balance.sub_area
+        return np.array([pa.sum(), (pa * self._arms[1]).sum(), (pa * self._arms[2]).sum()])
+
+    def _surface_derivative(self, dp) -> np.ndarray:
+        """(3, 3) d loads/d theta of a gap-dependent pressure with dp/dh ``dp`` (Pa/m) on the
+        CV sub-points: sum dp/dh dh/dtheta_k arm_i dA."""
+        pa = dp * self.balance.sub_area
+        out = np.empty((3, 3))
+        for i, arm in enumerate(self._arms):
+            pi = pa * arm
+            for k, w in enumerate(self._dh):
+                out[i, k] = (pi * w).sum()
+        return out
+
+    def _contact_summary(self, pc, below) -> tuple:
+        """(contact force N, area below the floor m^2, centroid (x, y) m or None)."""
+        pa = pc * self.balance.sub_area
+        force = float(pa.sum())
+        area = float((below * self.balance.sub_area).sum())
+        if not force > 0:
+            return 0.0, area, None
+        s = self.setup.sampling
+        x = float((pa * s.cv_x_m[None, None]).sum()) / force
+        y = float((pa * s.cv_y_m[:, :, None, None]).sum()) / force
+        return force, area, (x, y)
+
+    def _shear_derivative(self, theta, P) -> np.ndarray:
+        """(3, 3) d loads/d theta of the shear moment (slider thickness times the ABS shear
+        force) at fixed pressure, by forward differences (steps 1e-6 of the attitude's
+        scale, fh at least 1 nm)."""
+        g, t = self.grid, self.balance.thickness
+
+        def moments(th):
+            fx, fy = self.balance.shear_force(P, th)
+            return np.array([0.0, -t * fx, -t * fy])
+
+        scale = max(float(theta[0]), 1e-9)
+        steps = 1e-6 * np.array([scale, scale / g.length_m, scale / g.width_m])
+        base = moments(theta)
         out = np.zeros((3, 3))
         for k in range(3):
             th = theta.copy()
             th[k] += steps[k]
-            out[:, k] = (self.loads_at(th, P) - loads) / steps[k]
+            out[:, k] = (moments(th) - base) / steps[k]
         return out
 
     def commit(self) -> FilmLoads:

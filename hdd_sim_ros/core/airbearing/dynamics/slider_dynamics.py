@@ -17,7 +17,12 @@ acceleration (beta 1/4, gamma 1/2) for the slider, BDF2 for the pressure; per st
 Newton iteration on q with the exact pressure sensitivity dP/dq of the step (squeeze
 term included) as the air-bearing part of the Jacobian, until the update is below
 ``tol`` times the step's own motion q_{n+1} - q_n (sub-nanometre vibrations are resolved
-as well as large ones).
+as well as large ones) -- or below what round-off allows (issue 9, item 8): the residual
+is known only to the pressure's tolerance and the round-off of its terms, so an update
+smaller than ``NOISE_FACTOR`` times |J^-1| times that uncertainty is converged (a test
+below it would cycle between iterates ~1e-19 m apart). A step that does not converge in
+``max_iter``, or whose Jacobian is singular, raises
+:class:`..reynolds.transient.FilmStepFailed` (nothing committed; cut dt and retry).
 """
 from __future__ import annotations
 
@@ -31,7 +36,7 @@ from hdd_sim_ros.core.validate import require_positive
 from hdd_sim_ros.core.airbearing.steady.attitude import AttitudeResult, build_setup, solve_attitude
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance
 from hdd_sim_ros.core.airbearing.reynolds.grid import Grid, make_grid
-from hdd_sim_ros.core.airbearing.reynolds.transient import TransientReynolds
+from hdd_sim_ros.core.airbearing.reynolds.transient import FilmStepFailed, TransientReynolds
 
 ALTIC_DENSITY_KG_M3 = 4250.0
 """Density of the Al2O3-TiC (AlTiC) slider body, kg/m^3 (commonly quoted 4.2-4.3 g/cm^3)."""
@@ -40,6 +45,10 @@ NEWMARK = NewmarkParams()
 """Average acceleration (the structural integrator's default: :class:`~hdd_sim_ros.core.integrate.newmark.NewmarkParams`)."""
 ROUNDING = 1e-12
 """Updates below ROUNDING times (fh, fh/L, fh/W) count as converged whatever the step's motion."""
+NOISE_FACTOR = 8.0
+"""Updates below NOISE_FACTOR times the update the residual's own uncertainty makes
+(|J^-1| (tolerance of the pressure and round-off of the residual's terms)) count as converged."""
+EPS = float(np.finfo(float).eps)
 
 
 class SliderContact(ValueError):
@@ -148,6 +157,7 @@ class SliderDynamics:
         self.q_s = np.linalg.solve(self.T, theta_s)
         self.scale = np.array([theta_s[0], theta_s[0] / L, theta_s[0] / W])
         self.tol = float(tol)
+        self._wP_abs = np.abs(self.balance.wP).sum(axis=1)   # loads per unit error of P
         self.M = self.body.mass_matrix
         self.C = np.diag(np.asarray(self.body.damping, float))
         self.K = np.diag(np.asarray(self.body.stiffness, float))
@@ -178,8 +188,11 @@ class SliderDynamics:
         M_eff = k_a * self.M + g * dt_s * k_a * self.C + self.K
         q = q_pred + b * dt_s**2 * s.a
         wP = self.balance.wP
+        du = np.inf
         for it in range(1, max_iter + 1):
             theta = self.T @ q
+            if not np.all(np.isfinite(theta)):
+                raise FilmStepFailed("the slider's Newton iterate is not finite", dt_s, theta)
             if self.min_gap_m(theta) <= 0:
                 raise SliderContact(f"t = {s.t_s + dt_s:.9g} s: the slider touches the disk "
                                  f"(attitude {theta}); contact needs interface forces or a smaller dt")
@@ -187,21 +200,36 @@ class SliderDynamics:
             loads = self.balance.loads(sol.P, theta)
             a = k_a * (q - q_pred)
             v = v_pred + g * dt_s * a
-            r = self.M @ a + self.C @ v + self.K @ (q - self.q_s) - (loads - self.static) - f
+            terms = (self.M @ a, self.C @ v, self.K @ (q - self.q_s), loads, self.static, f)
+            r = terms[0] + terms[1] + terms[2] - (loads - self.static) - f
             J = M_eff - (wP @ self.reynolds.sensitivities(exact=False)) @ self.T
-            dq = -np.linalg.solve(J, r)
+            try:
+                dq = -np.linalg.solve(J, r)
+                Jinv = np.linalg.inv(J)
+            except np.linalg.LinAlgError:
+                raise FilmStepFailed("the slider's Newton Jacobian is singular", dt_s, theta,
+                                     float(np.linalg.norm(r))) from None
+            if not np.all(np.isfinite(dq)):
+                raise FilmStepFailed("the slider's Newton update is not finite", dt_s, theta,
+                                     float(np.linalg.norm(r)))
             q = q + dq
-            # converged: the update is tiny against this step's motion (or at rounding level);
-            # the trial pressure, at q - dq, is kept (its error is the sensitivity times dq)
-            if np.all(np.abs(dq) <= self.tol * np.abs(q - s.q) + ROUNDING * self.scale):
+            # converged: the update is tiny against this step's motion, at rounding level, or
+            # within what the residual's own uncertainty allows; the trial pressure, at
+            # q - dq, is kept (its error is the sensitivity times dq)
+            r_noise = self._wP_abs * self.reynolds.tol + 4.0 * EPS * sum(np.abs(t) for t in terms)
+            noise = NOISE_FACTOR * (np.abs(Jinv) @ r_noise) + 4.0 * EPS * np.abs(q)
+            du = float(np.max(np.abs(dq) / self.scale))
+            if np.all(np.abs(dq) <= self.tol * np.abs(q - s.q) + ROUNDING * self.scale + noise):
                 break
         else:
-            raise ValueError(f"t = {s.t_s + dt_s:.9g} s: slider dynamics did not converge in "
-                             f"{max_iter} iterations; reduce dt")
+            raise FilmStepFailed(f"slider dynamics did not converge in {max_iter} iterations at t = "
+                                 f"{s.t_s + dt_s:.9g} s (last update {du:.3g} of the scale)", dt_s,
+                                 self.T @ q, float(np.linalg.norm(r)))
         self.reynolds.commit()
         a = k_a * (q - q_pred)          # the rates of the final q (Newmark consistent)
         self.state = DynamicsState(s.t_s + dt_s, q, v_pred + g * dt_s * a, a, loads, it)
         return self.state
 
 
-__all__ = ["SliderBody", "SliderContact", "SliderDynamics", "DynamicsState", "ALTIC_DENSITY_KG_M3"]
+__all__ = ["SliderBody", "SliderContact", "SliderDynamics", "DynamicsState", "ALTIC_DENSITY_KG_M3",
+           "FilmStepFailed", "NOISE_FACTOR"]

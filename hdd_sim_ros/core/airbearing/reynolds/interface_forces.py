@@ -22,6 +22,20 @@ the integrand is smooth.
 
 The integrated forces of eqs. 2.25/2.26 are these pressures summed over the ABS grid by the
 solver. Gaps below ``min_gap_m`` are clamped for the 1/h^n laws (they diverge at h = 0).
+
+* default contact (:class:`PenaltyContact`, when the design's asperity contact is off): a
+  stiff penalty on the penetration ``delta = h_floor - h`` below the gap floor of the
+  film (:mod:`.gap_floor`), C1 through a quadratic onset of width ``d``::
+
+      p = k delta^2 / (2 d)   (0 < delta < d),     p = k (delta - d/2)   (delta >= d)
+
+  with the potential ``U(delta)`` (J/m^2, p = dU/d delta = -dU/dh) of
+  :meth:`PenaltyContact.energy_j_m2`. The stiffness ``k`` (Pa/m) is the elastic half-space
+  estimate of a contact patch (Johnson 1985, Contact Mechanics, section 3.4: uniform
+  pressure p on a circle of radius a indents by 16 p a / (3 pi E*) on average, so
+  k = 3 pi E* / (16 a)); E* = 70 GPa (AlTiC on a glass or Al-Mg substrate, 1/E* =
+  (1 - nu1^2)/E1 + (1 - nu2^2)/E2) and a = 5 um give 8.2e15 Pa/m: 10 mN on a 10 um
+  patch then penetrates ~4 nm.
 """
 from __future__ import annotations
 
@@ -64,6 +78,22 @@ def gw_integral(n: float, t) -> np.ndarray:
         s = _GH_X[None, :] - t[far][:, None]
         out[far] = np.sum(_GH_W * np.where(s > 0, s, 0.0) ** n, axis=1)
     return out
+
+
+HALF_SPACE_MEAN_INDENTATION = 16.0 / (3.0 * math.pi)
+"""Mean indentation of an elastic half-space under a uniform pressure p on a circle of radius
+a, per p a / E* (Johnson 1985, Contact Mechanics, section 3.4)."""
+CONTACT_MODULUS_PA = 70.0e9
+"""E* of an AlTiC slider (E 380 GPa, nu 0.22) on a glass or Al-Mg disk substrate (~70-80 GPa,
+nu 0.25-0.33): 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2 ~ 1/(70 GPa)."""
+CONTACT_PATCH_RADIUS_M = 5.0e-6
+"""Radius of the trailing-edge contact patch the default stiffness is estimated for."""
+CONTACT_STIFFNESS_PA_M = CONTACT_MODULUS_PA / (HALF_SPACE_MEAN_INDENTATION * CONTACT_PATCH_RADIUS_M)
+"""Default penalty stiffness (Pa/m): k = 3 pi E* / (16 a) = 8.2e15 Pa/m (module docstring)."""
+CONTACT_FLOOR_M = 0.25e-9
+"""Default gap below which the penalty acts (m): the film's gap floor (:mod:`.gap_floor`)."""
+CONTACT_ONSET_M = 0.1e-9
+"""Default width of the quadratic onset of the penalty (m): force and stiffness continuous."""
 
 
 def _positive(name, value, allow_zero=False):
@@ -150,6 +180,13 @@ class InterfaceForces:
             total = total + p
         return total
 
+    def contact_pa(self, gap_m) -> np.ndarray:
+        """The asperity contact part of ``pressure_pa`` (Pa; zeros if contact is off)."""
+        h = np.asarray(gap_m, dtype=float)
+        if not self.contact:
+            return np.zeros(h.shape)
+        return self.contact_prefactor_pa() * gw_integral(1.5, h / self.asperity_sigma_m)
+
     def dpressure_dgap(self, gap_m) -> np.ndarray:
         """d(pressure_pa)/d(gap) (Pa/m), analytic; 0 for the clamped 1/h^n laws below min_gap_m."""
         h = np.asarray(gap_m, dtype=float)
@@ -166,3 +203,48 @@ class InterfaceForces:
             s = self.asperity_sigma_m
             total += -1.5 * self.contact_prefactor_pa() / s * gw_integral(0.5, h / s)
         return total
+
+
+@dataclass(frozen=True)
+class PenaltyContact:
+    """The stiff default contact law below the gap floor (module docstring), SI.
+
+    stiffness_pa_m : k, contact pressure per penetration (Pa/m), > 0
+    floor_m : the gap at which contact begins (m), > 0: the film's gap floor
+    onset_m : width d of the quadratic onset (m), > 0
+    """
+
+    stiffness_pa_m: float = CONTACT_STIFFNESS_PA_M
+    floor_m: float = CONTACT_FLOOR_M
+    onset_m: float = CONTACT_ONSET_M
+
+    def __post_init__(self):
+        for name in ("stiffness_pa_m", "floor_m", "onset_m"):
+            _positive(f"contact.{name}", getattr(self, name))
+
+    @classmethod
+    def from_half_space(cls, composite_modulus_pa: float, patch_radius_m: float, **kw) -> "PenaltyContact":
+        """The law with k = E* / (16 a / (3 pi)) of a patch of radius ``patch_radius_m`` on an
+        elastic half-space of composite modulus ``composite_modulus_pa``."""
+        _positive("contact.composite_modulus_pa", composite_modulus_pa)
+        _positive("contact.patch_radius_m", patch_radius_m)
+        return cls(composite_modulus_pa / (HALF_SPACE_MEAN_INDENTATION * patch_radius_m), **kw)
+
+    def pressure_pa(self, gap_m) -> np.ndarray:
+        """Contact pressure (Pa, pushes the slider away) at gaps ``gap_m`` (m, any shape)."""
+        delta = self.floor_m - np.asarray(gap_m, dtype=float)
+        d, k = self.onset_m, self.stiffness_pa_m
+        return np.where(delta >= d, k * (delta - 0.5 * d), np.where(delta > 0, (0.5 * k / d) * delta * delta, 0.0))
+
+    def dpressure_dgap(self, gap_m) -> np.ndarray:
+        """d(pressure_pa)/d(gap) (Pa/m): -k delta/d in the onset, -k beyond, 0 above the floor."""
+        delta = self.floor_m - np.asarray(gap_m, dtype=float)
+        d, k = self.onset_m, self.stiffness_pa_m
+        return np.where(delta >= d, -k, np.where(delta > 0, -(k / d) * delta, 0.0))
+
+    def energy_j_m2(self, gap_m) -> np.ndarray:
+        """Stored energy per unit area U (J/m^2), with pressure_pa = -dU/d(gap)."""
+        delta = self.floor_m - np.asarray(gap_m, dtype=float)
+        d, k = self.onset_m, self.stiffness_pa_m
+        deep = k * (0.5 * delta * delta - 0.5 * d * delta + d * d / 6.0)
+        return np.where(delta >= d, deep, np.where(delta > 0, (k / (6.0 * d)) * delta**3, 0.0))

@@ -19,6 +19,15 @@ caller tries an attitude for the next time (``trial``) as often as its coupling 
 needs, then ``commit`` s the last trial. ``sensitivities`` gives d(P)/d(attitude) of a trial
 at its time step (the squeeze term included), the Jacobian a coupled slider integrator
 needs.
+
+Robust steps (issue 9, items 4 and 8): where the slider comes within ``gap_floor_m`` of the
+disk (or touches it) the step is solved on the floored gap ``max(h, gap_floor_m)``
+(:mod:`.gap_floor`; the contact pressure that carries the load there is the caller's,
+:mod:`.interface_forces`); above the floor nothing changes. A step that cannot be taken
+(its Newton solve does not converge, a singular Jacobian, a non-finite attitude or
+pressure) raises :class:`FilmStepFailed` with the step, the attitude and the residual, so
+a coupled integrator can cut the step and retry; no other exception and no silently
+accepted non-converged step leaves ``trial``. ``info`` tells how the last trial was solved.
 """
 from __future__ import annotations
 
@@ -28,6 +37,7 @@ import numpy as np
 
 from hdd_sim_ros.core.airbearing.reynolds.equation import (FaceCoefficients, ReynoldsSetup, ReynoldsSolution, Storage, factor_solve, face_coefficients,
                        residual_and_jacobian, residual_theta_derivative, solve_reynolds, squeeze_storage)
+from hdd_sim_ros.core.airbearing.reynolds.gap_floor import GAP_FLOOR_M, FlooredFaces
 
 TAYLOR_LIMIT = 1e-4
 """A trial whose attitude moves the gap at the slider's ends by less than TAYLOR_LIMIT h_ref
@@ -43,6 +53,38 @@ CHORD_MAX_ITER = 8
 CHORD_RATE = 0.3
 """Chord iterations (kept LU) stop and a fresh Newton solve takes over when an update is
 not at least this factor smaller than the one before (or after CHORD_MAX_ITER)."""
+
+
+class FilmStepFailed(ValueError):
+    """A time step of the film could not be taken (issue 9, item 8): the Reynolds Newton
+    solve did not converge, its Jacobian is singular, or the attitude or pressure is not
+    finite. Nothing was committed; a coupled integrator catches this, cuts the step and
+    retries from the committed state.
+
+    Attributes: ``dt_s`` the step (s), ``theta`` the trial attitude (fh m, pitch rad,
+    roll rad), ``residual`` the last residual norm (dimensionless; nan if none was formed),
+    ``reason`` a short description. A ValueError, so existing ``except ValueError`` keep
+    working.
+    """
+
+    def __init__(self, reason: str, dt_s: float, theta, residual: float = float("nan")):
+        self.reason, self.dt_s, self.residual = str(reason), float(dt_s), float(residual)
+        self.theta = tuple(float(v) for v in np.ravel(theta))
+        super().__init__(f"film step of {self.dt_s:g} s to attitude {self.theta} failed: {self.reason} "
+                         f"(residual {self.residual:.3g}); reduce the step")
+
+
+@dataclass(frozen=True)
+class TrialInfo:
+    """How the last trial was solved: ``iterations`` of Newton or chord steps, ``fresh``
+    (a new LU was factored), ``max_update`` (the last max|dP|), ``stalled`` (accepted at
+    the limiter stall, :data:`LIMITER_STALL`), ``floored`` (the gap floor acted)."""
+
+    iterations: int
+    fresh: bool
+    max_update: float
+    stalled: bool
+    floored: bool
 
 
 def bdf2_coefficients(dt_s: float, dt_prev_s: float | None) -> tuple[float, float, float]:
@@ -85,6 +127,7 @@ class _Trial:
     c0: float
     solution: ReynoldsSolution
     fresh: bool
+    dH: np.ndarray | None = None   # d H_cv / d theta of a floored trial (None: the linear gap's)
 
 
 class TransientReynolds:
@@ -99,9 +142,12 @@ class TransientReynolds:
     P0 : (ny*nx,) starting pressure p/p_a, e.g. the steady solution at ``theta0``; None
         solves the steady equation there
     tol : Newton tolerance on max|dP| of each step
+    gap_floor_m : the floor of the gap the steps see (m, module docstring); None: no floor
+        (a trial at a gap <= 0 fails)
     """
 
-    def __init__(self, setup: ReynoldsSetup, omega_rad_s: float, theta0, P0=None, tol: float = 1e-10):
+    def __init__(self, setup: ReynoldsSetup, omega_rad_s: float, theta0, P0=None, tol: float = 1e-10,
+                 gap_floor_m: float | None = GAP_FLOOR_M):
         if not omega_rad_s > 0:
             raise ValueError(f"omega_rad_s: must be > 0 (the time scale), got {omega_rad_s!r}")
         if setup.disk_pattern is not None:
@@ -128,6 +174,8 @@ class TransientReynolds:
         self._trial = None
         self._exact = None   # (theta, FaceCoefficients) of the last exact evaluation
         self.taylor_limit = TAYLOR_LIMIT
+        self.floor = None if gap_floor_m is None else FlooredFaces(setup, gap_floor_m)
+        self.info = None     # TrialInfo of the last trial
 
     @property
     def P(self) -> np.ndarray:
@@ -151,24 +199,47 @@ class TransientReynolds:
 
         Chord iterations with the last LU first (the Jacobian moves little from one small
         step to the next); Newton with a fresh LU when they converge slowly or not at all.
+        On the floored gap where the gap is below ``gap_floor_m`` (module docstring).
+        Raises :class:`FilmStepFailed` if the step cannot be taken.
         """
+        if not dt_s > 0:
+            raise ValueError(f"dt_s: the time step must be > 0 s, got {dt_s!r}")
         theta = tuple(float(v) for v in theta)
-        coeffs = self._coefficients(theta)
+        if not np.all(np.isfinite(theta)):
+            raise FilmStepFailed("the attitude is not finite", dt_s, theta)
+        floored = self.floor is not None and self.floor.lowest_gap_m(theta) < self.floor.floor_m
+        dH = None
+        try:
+            if floored:
+                coeffs, dH = self.floor.coefficients(theta)
+            else:
+                coeffs = self._coefficients(theta)
+        except ValueError as exc:   # a gap <= 0 without a floor
+            raise FilmStepFailed(str(exc), dt_s, theta) from None
         storage, c0 = self._storage(dt_s, coeffs.H_cv)
         start = self._trial.solution.P if self._trial is not None and self._trial.dt_s == dt_s else self.P
-        sol = self._chord(coeffs, start, storage)
-        fresh = sol is None
+        stalled = False
+        try:
+            sol = self._chord(coeffs, start, storage)
+            fresh = sol is None
+            if fresh:
+                sol = solve_reynolds(self.setup, coeffs, start, tol=self.tol, storage=storage)
+                if not sol.converged and sol.max_update < LIMITER_STALL and np.all(np.isfinite(sol.P)):
+                    # the "tvd" limiter switching between iterates stalls Newton a little above
+                    # tol: the pressure is then good to that level (force error ~1e-5 relative)
+                    sol = ReynoldsSolution(sol.P, sol.iterations, True, sol.max_update, sol.residual_norm, sol.lu)
+                    stalled = True
+        except (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            raise FilmStepFailed(f"the Reynolds solve broke down ({exc})", dt_s, theta) from None
+        if not sol.converged:
+            raise FilmStepFailed(f"the Reynolds Newton solve did not converge in {sol.iterations} iterations "
+                                 f"(max |dP| {sol.max_update:.3g})", dt_s, theta, sol.residual_norm)
+        if not np.all(np.isfinite(sol.P)) or not np.all(sol.P > 0):
+            raise FilmStepFailed("the pressure is not finite and positive", dt_s, theta, sol.residual_norm)
         if fresh:
-            sol = solve_reynolds(self.setup, coeffs, start, tol=self.tol, storage=storage)
-            if not sol.converged and sol.max_update < LIMITER_STALL:
-                # the "tvd" limiter switching between iterates stalls Newton a little above
-                # tol: the pressure is then good to that level (force error ~1e-5 relative)
-                sol = ReynoldsSolution(sol.P, sol.iterations, True, sol.max_update, sol.residual_norm, sol.lu)
-            if not sol.converged:
-                raise ValueError(f"transient Reynolds step of {dt_s:g} s to attitude {theta} did not "
-                                 f"converge (max |dP| {sol.max_update:.3g}); reduce the step")
             self._lu = sol.lu
-        self._trial = _Trial(dt_s, theta, coeffs, storage, c0, sol, fresh)
+        self._trial = _Trial(dt_s, theta, coeffs, storage, c0, sol, fresh, dH)
+        self.info = TrialInfo(sol.iterations, fresh, sol.max_update, stalled, floored)
         return sol
 
     def _coefficients(self, theta) -> FaceCoefficients:
@@ -219,13 +290,21 @@ class TransientReynolds:
         if dR is None:
             raise ValueError("sensitivities: not available for the 'exponential' scheme")
         # the storage a P, a = sigma A c0 H / dT, moves with H(theta)
-        dR = dR + (tr.storage.a / tr.coeffs.H_cv.ravel() * tr.solution.P)[:, None] * self._dH.T
+        dH = self._dH if tr.dH is None else tr.dH
+        dR = dR + (tr.storage.a / tr.coeffs.H_cv.ravel() * tr.solution.P)[:, None] * dH.T
         dR[self.setup.pattern.boundary] = 0.0
         if exact and not tr.fresh:
             R, Jm = residual_and_jacobian(self.setup, tr.coeffs, tr.solution.P, tr.storage)
-            self._lu = factor_solve(Jm, R, "MMD_AT_PLUS_A")[0]
+            try:
+                self._lu = factor_solve(Jm, R, "MMD_AT_PLUS_A")[0]
+            except ValueError as exc:
+                raise FilmStepFailed(str(exc), tr.dt_s, tr.theta, float(np.linalg.norm(R))) from None
             tr.fresh = True
-        return -self._lu.solve(dR)
+        out = -self._lu.solve(dR)
+        if not np.all(np.isfinite(out)):
+            raise FilmStepFailed("the pressure sensitivities are not finite (singular Jacobian)",
+                                 tr.dt_s, tr.theta, tr.solution.residual_norm)
+        return out
 
     def commit(self) -> None:
         """Accept the last trial as the new time level."""
@@ -243,4 +322,4 @@ class TransientReynolds:
         return sol.P
 
 
-__all__ = ["TransientReynolds", "bdf2_coefficients"]
+__all__ = ["TransientReynolds", "FilmStepFailed", "TrialInfo", "bdf2_coefficients", "GAP_FLOOR_M"]
