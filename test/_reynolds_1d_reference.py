@@ -35,7 +35,10 @@ def plane_slider_1d(bearing_number, h_inlet_ratio, tol=1e-9):
     X = np.linspace(0.0, 1.0, 300)
     y = np.vstack([np.ones_like(X), np.full_like(X, (a + 1) / 2)])
     sol = None
-    for lam_k in np.unique(np.r_[np.geomspace(1.0, max(lam, 1.0), 1 + int(np.log10(max(lam, 1.0)) * 3)), lam]):
+    steps = np.unique(np.r_[np.geomspace(1.0, max(lam, 1.0), 1 + int(np.log10(max(lam, 1.0)) * 3)), lam])
+    if lam < 1.0:   # continuation downward: the last solve must be at lam (np.unique sorts)
+        steps = steps[::-1]
+    for lam_k in steps:
         lam_now[0] = lam_k
         sol = solve_bvp(rhs, bc, X, y, tol=tol, max_nodes=500_000)
         if not sol.success:
