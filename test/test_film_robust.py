@@ -99,6 +99,20 @@ def test_floored_faces_are_the_exact_faces_above_the_floor(femto17):
     assert np.allclose(got.H_cv, ref.H_cv, rtol=1e-13)
 
 
+def test_lowest_gap_search_is_exact(femto17):
+    """The pruned lowest-gap search (shallow points only) equals the brute-force minimum
+    over every face-piece end and CV sub-point, for 200 random attitudes (seeded; pitch
+    up to 1 mrad, roll up to 0.3 mrad)."""
+    case, steady = femto17
+    film = TransientFilm(case.geometry, case.conditions, steady)
+    f = film.reynolds.floor
+    rng = np.random.default_rng(9)
+    for _ in range(200):
+        th = np.array([rng.uniform(-5e-9, 50e-9), rng.uniform(-1e-3, 1e-3), rng.uniform(-3e-4, 3e-4)])
+        brute = float(np.min(f._r + th[1] * f._ax - th[2] * f._ay)) + th[0]
+        assert f.lowest_gap_m(th) == brute
+
+
 # --- the default contact law ---------------------------------------------------------------
 
 def test_penalty_stiffness_is_the_half_space_estimate():

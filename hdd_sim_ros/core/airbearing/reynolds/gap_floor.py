@@ -207,6 +207,13 @@ class FlooredFaces:
         ay.append(np.broadcast_to(s.cv_ay[:, :, None, None], s.cv_r.shape).ravel())
         r.append(s.cv_r.ravel())
         self._ax, self._ay, self._r = np.concatenate(ax), np.concatenate(ay), np.concatenate(r)
+        # a point recessed deeper than the shallowest by more than the plane's span over
+        # the slider (|pitch| L + |roll| W) can never be the lowest: sorted by recess, the
+        # search runs over the shallow ones only (exact)
+        order = np.argsort(self._r, kind="stable")
+        self._ax, self._ay, self._r = self._ax[order], self._ay[order], self._r[order]
+        self._ax_span = float(np.ptp(self._ax)) if self._ax.size else 0.0
+        self._ay_span = float(np.ptp(self._ay)) if self._ay.size else 0.0
 
     def _build(self):
         s = self.setup.sampling
@@ -220,7 +227,10 @@ class FlooredFaces:
         """The smallest gap (m) of the face pieces and CV sub-points at ``theta`` (the
         floor acts when it is below ``floor_m``)."""
         fh, pitch, roll = (float(v) for v in theta)
-        return float(np.min(self._r + pitch * self._ax - roll * self._ay)) + fh
+        span = abs(pitch) * self._ax_span + abs(roll) * self._ay_span
+        k = int(np.searchsorted(self._r, self._r[0] + span * (1.0 + 1e-9) + 1e-15, side="right"))
+        ax, ay, r = self._ax[:k], self._ay[:k], self._r[:k]
+        return float(np.min(r + pitch * ax - roll * ay)) + fh
 
     def coefficients(self, theta) -> tuple[FaceCoefficients, np.ndarray]:
         """Face coefficients on the floored gap at ``theta`` (with their attitude
