@@ -2,6 +2,9 @@
 
 Modules
 -------
+:mod:`.film`
+    The transient film as a force element of a structural integrator (trial/commit), valid
+    from contact (floored gap, contact law) to micrometre clearances.
 :mod:`.slider_dynamics`
     The 3-DOF rigid slider on the transient air bearing (eqs. 5.20-5.22): Newmark with a
     Newton iteration per step.

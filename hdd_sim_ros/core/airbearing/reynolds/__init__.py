@@ -9,7 +9,8 @@ Workflow
    factor (:mod:`.flow_factor`: continuum, first/second-order slip, Fukui-Kaneko).
 3. Residual and exact sparse Jacobian of the steady equation, Newton solve
    (:mod:`.equation`, dissertation eq. 2.24); its squeeze term in time, BDF2
-   (:mod:`.transient`).
+   (:mod:`.transient`), on the floored gap at and past contact (:mod:`.gap_floor`); a
+   step that cannot be taken raises :class:`.transient.FilmStepFailed`.
 4. Interfacial forces of the gap (:mod:`.interface_forces`: intermolecular, electrostatic,
-   asperity contact, eqs. 2.25-2.27).
+   asperity contact, eqs. 2.25-2.27; the stiff default contact law below the floor).
 """
