@@ -293,7 +293,8 @@ def test_femto_loads_and_derivative_are_continuous_across_the_floor(femto17):
 def test_failed_film_steps_raise_film_step_failed_and_commit_nothing(monkeypatch):
     """A non-finite attitude, a touching attitude without a floor, and a Reynolds solve
     that does not converge each raise FilmStepFailed (a ValueError) naming the step and
-    carrying dt_s, theta and residual; the committed state is untouched, so a retry works."""
+    carrying dt_s, theta and residual; the committed state is untouched and the failed
+    trial cannot be committed, so a retry works."""
     film = _plate_film(9, 9, 1e-6)
     P0 = film.P.copy()
     with pytest.raises(FilmStepFailed) as info:
@@ -315,6 +316,8 @@ def test_failed_film_steps_raise_film_step_failed_and_commit_nothing(monkeypatch
     assert info.value.theta == (0.3e-6, 0.0, 0.0) and np.isfinite(info.value.residual)
     monkeypatch.setattr(transient, "solve_reynolds", solve)
     assert np.array_equal(film.P, P0)
+    with pytest.raises(RuntimeError, match="commit"):
+        film.commit()                 # the failed trial is not there to commit
     out = film.trial(1e-7, (0.9e-6, 0.0, 0.0))
     film.commit()
     assert isinstance(out, FilmLoads) and out.Q[0] > 0      # squeezed: the film resists

@@ -184,6 +184,7 @@ class TransientFilm:
 
         Raises :class:`FilmStepFailed` (nothing committed) if the step cannot be taken."""
         theta = np.asarray(theta, float)
+        self._trial = None   # a failed trial leaves nothing to commit
         if theta.shape != (3,) or not np.all(np.isfinite(theta)):
             raise FilmStepFailed("the attitude is not three finite numbers", dt_s, np.resize(theta, 3))
         hmin, hxy = min_gap(self.setup, theta)

@@ -205,6 +205,7 @@ class TransientReynolds:
         if not dt_s > 0:
             raise ValueError(f"dt_s: the time step must be > 0 s, got {dt_s!r}")
         theta = tuple(float(v) for v in theta)
+        previous, self._trial = self._trial, None   # a failed trial leaves nothing to commit
         if not np.all(np.isfinite(theta)):
             raise FilmStepFailed("the attitude is not finite", dt_s, theta)
         floored = self.floor is not None and self.floor.lowest_gap_m(theta) < self.floor.floor_m
@@ -217,7 +218,7 @@ class TransientReynolds:
         except ValueError as exc:   # a gap <= 0 without a floor
             raise FilmStepFailed(str(exc), dt_s, theta) from None
         storage, c0 = self._storage(dt_s, coeffs.H_cv)
-        start = self._trial.solution.P if self._trial is not None and self._trial.dt_s == dt_s else self.P
+        start = previous.solution.P if previous is not None and previous.dt_s == dt_s else self.P
         stalled = False
         try:
             sol = self._chord(coeffs, start, storage)
