@@ -102,11 +102,11 @@ class Recorder:
             self._topics.add(topic)
         t_ns = message_time_ns(msg)
         if topic == self._tick_topic:
-            step, iteration, _, _, command = msg.data
-            if command == proto.CMD_STOP:
+            tick = proto.decode_tick(msg)
+            if tick.command == proto.CMD_STOP:
                 self.stopping = True
-            elif iteration == 0:
-                self.ledger.note_tick(int(step), t_ns)
+            elif tick.starts_attempt:   # a retried step (cut dt) ends at its new time
+                self.ledger.note_tick(tick.step, t_ns)
         if self._drop is None or self._drop != (topic, self.ledger.step_of(t_ns)):
             self.writer.write(topic, t_ns, self._sizer.exact(serialize_message(msg), msg, msgtype))
             self.count += 1

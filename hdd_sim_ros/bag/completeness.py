@@ -62,8 +62,10 @@ class StepLedger:
         return self._step_of.get(t_ns)
 
     def note_tick(self, step, t_ns):
-        """Step ``step`` ends at ``t_ns`` (from a ``lockstep/tick`` of iteration 0)."""
-        if t_ns in self._step_of:
+        """Step ``step`` ends at ``t_ns`` (from the first tick of an attempt at it). A step the
+        clock retried with a smaller dt ends at its new time; the abandoned time may be a later
+        step's, so the newest tick names the step of a time."""
+        if self._step_of.get(t_ns) == step:
             return
         self._step_of[t_ns] = step
         self._times.append((t_ns, step))

@@ -49,6 +49,7 @@ class ClockConfig:
     progress_interval_s: float = 2.0
     recorder: str = ""
     record_window_steps: int = 16
+    min_dt_ns: int = 1
 
     @property
     def window_steps(self):
@@ -113,6 +114,8 @@ class LockstepClock:
         self.paused = False
         self.budget = None
         self.stop_requested = False
+        self.stopped_by = None   # "stopped by NAME after step N" when a participant ended the run
+        self.cuts = 0            # steps retried with a smaller dt
         self._ready = set()
         self._reports = {}
         self._stopped = set()
@@ -158,10 +161,10 @@ class LockstepClock:
         msg.clock = proto.stamp(self.t_ns)
         self.bus.publish("clock", msg)
 
-    def _announce(self, step, iteration, t_ns, dt_ns, command=proto.CMD_STEP):
+    def _announce(self, step, iteration, t_ns, dt_ns, command=proto.CMD_STEP, first_iteration=0):
         """Publish a tick, then the /clock of the step just finished (off the critical path:
         the participants compute while it goes out)."""
-        self.bus.publish(proto.TICK_TOPIC, proto.encode_tick(proto.Tick(step, iteration, t_ns, dt_ns, command)))
+        self.bus.publish(proto.TICK_TOPIC, proto.encode_tick(proto.Tick(step, iteration, t_ns, dt_ns, command, first_iteration)))
         self._flush_clock()
 
     def _flush_clock(self):
@@ -186,7 +189,7 @@ class LockstepClock:
             if self.stop_requested:   # between two steps
                 raise StopRequested()
         except StopRequested:
-            reason = f"stopped on request after step {self.step}"
+            reason = self.stopped_by or f"stopped on request after step {self.step}"
         except RunFailed as failure:
             ok, reason, code = False, str(failure), failure.exit_code
         self._flush_clock()
@@ -241,32 +244,57 @@ class LockstepClock:
                 self.progress(self.step, self.t_ns, cfg.duration_ns, now - wall0, eta)
 
     def _advance(self, dt_ns):
-        """Run one step to convergence; returns the dt for the next step."""
-        step, t_next = self.step + 1, self.t_ns + dt_ns
+        """Run one step to convergence; returns the dt for the next step.
+
+        An attempt that a participant cuts (status ``cut``: e.g. the film's solve failed) or
+        that does not converge in ``max_iterations`` is retried from the committed state with
+        half the step, iterations numbered on (the ticks' ``first_iteration`` marks the
+        retry), down to ``min_dt_us``; below it the run stops naming who could not converge.
+        A ``stop`` from any participant accepts the step and ends the run after it."""
+        step = self.step + 1
         names = self.config.participants
         self._wait_for_recorder(step)
-        for iteration in range(self.config.max_iterations):
-            self._announce(step, iteration, t_next, dt_ns)
-            keys = [(name, step, iteration) for name in names]
-            if not self._wait(lambda: all(k in self._reports for k in keys), self.config.step_timeout_s):
-                stalled = ", ".join(k[0] for k in keys if k not in self._reports)
-                raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): no report within "
-                                f"{self.config.step_timeout_s:g} s from: {stalled}", 4)
-            reports = [self._reports.pop(k) for k in keys]
-            errors = [r for r in reports if r.status == proto.ERROR]
-            if errors:
-                self._reports.update({(r.name, r.step, r.iteration): r for r in errors})
-                text = "; ".join(f"{r.name}: {r.message}" for r in errors)
-                raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): participant failed: {text}", 2)
-            if all(r.status == proto.FINAL for r in reports):
-                self.step, self.t_ns = step, t_next
-                self._clock_due = True
-                add_step(self.segments, dt_ns)
-                requests = [r.dt_max_ns for r in reports if r.dt_max_ns > 0]
-                return min([self.config.dt_ns] + requests)
-        again = ", ".join(r.name for r in reports if r.status == proto.AGAIN)
-        raise RunFailed(f"step {step}: not converged after {self.config.max_iterations} iterations "
-                        f"(still iterating: {again}); raise lockstep_clock.max_iterations or reduce dt", 5)
+        first = 0
+        while True:
+            t_next = self.t_ns + dt_ns
+            why = None
+            for iteration in range(first, first + self.config.max_iterations):
+                self._announce(step, iteration, t_next, dt_ns, first_iteration=first)
+                keys = [(name, step, iteration) for name in names]
+                if not self._wait(lambda: all(k in self._reports for k in keys), self.config.step_timeout_s):
+                    stalled = ", ".join(k[0] for k in keys if k not in self._reports)
+                    raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): no report within "
+                                    f"{self.config.step_timeout_s:g} s from: {stalled}", 4)
+                reports = [self._reports.pop(k) for k in keys]
+                errors = [r for r in reports if r.status == proto.ERROR]
+                if errors:
+                    self._reports.update({(r.name, r.step, r.iteration): r for r in errors})
+                    text = "; ".join(f"{r.name}: {r.message}" for r in errors)
+                    raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): participant failed: {text}", 2)
+                cut = [r.name for r in reports if r.status == proto.CUT]
+                if cut:
+                    why = f"cut by {', '.join(cut)}"
+                    break
+                stops = [r.name for r in reports if r.status == proto.STOP]
+                if stops or all(r.status == proto.FINAL for r in reports):
+                    self.step, self.t_ns = step, t_next
+                    self._clock_due = True
+                    add_step(self.segments, dt_ns)
+                    if stops:
+                        self.stopped_by = f"stopped by {', '.join(stops)} after step {step}"
+                        self.stop_requested = True
+                    requests = [r.dt_max_ns for r in reports if r.dt_max_ns > 0]
+                    return min([self.config.dt_ns] + requests)
+            else:
+                again = ", ".join(r.name for r in reports if r.status == proto.AGAIN)
+                why = f"not converged after {self.config.max_iterations} iterations (still iterating: {again})"
+            if dt_ns // 2 < self.config.min_dt_ns:
+                raise RunFailed(f"step {step} (t = {self.t_ns / NS_PER_S:.9g} s + dt {dt_ns / 1e3:g} us): {why}, "
+                                f"and dt is at its floor lockstep_clock.min_dt_us = {self.config.min_dt_ns / 1e3:g}; "
+                                "raise max_iterations or lower min_dt_us", 5)
+            dt_ns //= 2
+            first = iteration + 1
+            self.cuts += 1
 
 
     def _wait_for_recorder(self, step):
@@ -324,6 +352,8 @@ def clock_schema():
         Field("record_window_steps", "int", 16, minimum=1,
               doc="steps the clock may run ahead of the recorder's acknowledgement"),
         Field("heartbeat_path", "str", "", doc="file the clock node touches while alive (launcher's watchdog)"),
+        Field("min_dt_us", "float", 0.0, minimum=0.0,
+              doc="floor of the step a cut or non-converged step is retried with (halving); 0 = dt_us / 1024"),
     ))
 
 
@@ -338,4 +368,6 @@ def clock_config(params):
     return ClockConfig(tuple(cfg["participants"]), max(1, s_to_ns(cfg["dt_us"] * 1e-6)),
                        s_to_ns(cfg["duration_ms"] * S_PER_MS), tuple(observers), cfg["max_iterations"],
                        cfg["start_timeout_s"], cfg["step_timeout_s"], cfg["real_time_factor"],
-                       cfg["progress_interval_s"], cfg["recorder"], cfg["record_window_steps"]), cfg
+                       cfg["progress_interval_s"], cfg["recorder"], cfg["record_window_steps"],
+                       max(1, s_to_ns(cfg["min_dt_us"] * 1e-6)) if cfg["min_dt_us"] > 0
+                       else max(1, s_to_ns(cfg["dt_us"] * 1e-6) // 1024)), cfg

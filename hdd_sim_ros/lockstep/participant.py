@@ -31,6 +31,13 @@ class Result:
     values: tuple
     final: bool = True
     dt_max_ns: int = 0
+    stop: bool = False
+    cut: bool = False
+
+    @property
+    def status(self):
+        """The lockstep data status (protocol): cut, stop, final or again."""
+        return proto.CUT if self.cut else proto.STOP if self.stop else proto.FINAL if self.final else proto.AGAIN
 
 
 class ParticipantRuntime:
@@ -112,7 +119,7 @@ class ParticipantRuntime:
         inputs = {}
         for name, feedback in self.component.inputs.items():
             if feedback:
-                if tick.iteration == 0:
+                if tick.starts_attempt:
                     inputs[name] = None
                     continue
                 key = (name, tick.step, tick.iteration - 1)
@@ -130,7 +137,8 @@ class ParticipantRuntime:
             return
         self.done_tick = tick
         self.bus.publish(proto.DATA_PREFIX + self.name,
-                         proto.encode_data(tick, self.component.fields, result.values, result.final, result.dt_max_ns))
+                         proto.encode_data(tick, self.component.fields, result.values, result.final, result.dt_max_ns,
+                                           result.status))
 
     def _fail(self, tick, exc):
         LOG.debug("participant %s failed", self.name, exc_info=True)

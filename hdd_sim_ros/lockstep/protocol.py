@@ -4,14 +4,19 @@ Every message is a standard ROS 2 type, so lab tools can read the handshake with
 but the common interfaces:
 
 ``lockstep/tick`` (std_msgs/Int64MultiArray), clock -> participants
-    ``data = [step, iteration, t_ns, dt_ns, command]``: compute step ``step`` (the state at
-    time ``t_ns``, reached from ``t_ns - dt_ns``), iteration ``iteration`` of that step.
+    ``data = [step, iteration, t_ns, dt_ns, command, first_iteration]``: compute step
+    ``step`` (the state at time ``t_ns``, reached from ``t_ns - dt_ns``), iteration
+    ``iteration`` of that step; ``first_iteration`` is where this attempt at the step began
+    (0, or later after a cut: :attr:`Tick.starts_attempt`).
     ``command`` is :data:`CMD_STEP` or :data:`CMD_STOP`; a stop's ``step`` is the one after
     the last finished step, so a step that was still iterating is never committed.
 ``lockstep/data/<participant>`` (std_msgs/Float64MultiArray), participant -> peers and clock
     ``data = [step, iteration, t_ns, status, dt_max_ns, *values]``; ``layout.dim[0].label``
     lists the field names. This is both the participant's result for the iteration and its
-    report to the clock: ``status`` 0 = final, 1 = again (iterate the step once more);
+    report to the clock: ``status`` 0 = final, 1 = again (iterate the step once more), 2 =
+    stop (final, and end the run after this step), 3 = cut (the step cannot be taken at this
+    dt: the clock retries it with half the step, iterations numbered on, ``first_iteration``
+    of the tick marking the retry's start);
     ``dt_max_ns`` is the largest next step the participant accepts (0 = any).
 ``lockstep/report`` (diagnostic_msgs/DiagnosticStatus), participants -> clock
     the out-of-step reports: ``name`` = participant, ``level`` OK/ERROR, ``message`` =
@@ -48,7 +53,13 @@ the recorder's included): with KEEP_LAST a reader more than this many messages b
 the oldest ones, so the clock never runs further ahead of the recorder than that allows."""
 
 READY, FINAL, AGAIN, ERROR, STOPPED, RECORDED = "ready", "final", "again", "error", "stopped", "recorded"
+STOP, CUT = "stop", "cut"
+_DATA_STATUS = (FINAL, AGAIN, STOP, CUT)
+"""Data status codes 0..3: final; again (iterate once more); stop (final, and the run ends
+after this step: e.g. the interface failed); cut (this step cannot be taken at this dt: the
+clock retries it with a smaller one)."""
 _LEVEL = {READY: DiagnosticStatus.OK, FINAL: DiagnosticStatus.OK, AGAIN: DiagnosticStatus.WARN,
+          STOP: DiagnosticStatus.OK, CUT: DiagnosticStatus.WARN,
           ERROR: DiagnosticStatus.ERROR, STOPPED: DiagnosticStatus.OK, RECORDED: DiagnosticStatus.OK}
 
 
@@ -61,6 +72,14 @@ class Tick:
     t_ns: int
     dt_ns: int
     command: int = CMD_STEP
+    first_iteration: int = 0
+
+    @property
+    def starts_attempt(self) -> bool:
+        """True on the first iteration of an attempt at the step: iteration 0, or the first
+        after the clock cut dt and retries the step (feedback inputs are empty then, and a
+        participant starts its step afresh from the committed state)."""
+        return self.iteration == self.first_iteration
 
 
 @dataclass(frozen=True)
@@ -78,7 +97,7 @@ class Report:
 
 def encode_tick(tick):
     msg = Int64MultiArray()
-    msg.data = [tick.step, tick.iteration, tick.t_ns, tick.dt_ns, tick.command]
+    msg.data = [tick.step, tick.iteration, tick.t_ns, tick.dt_ns, tick.command, tick.first_iteration]
     return msg
 
 
@@ -88,8 +107,8 @@ _last_tick = [None, None]  # (message, Tick): every in-process participant decod
 def decode_tick(msg):
     if msg is _last_tick[0]:
         return _last_tick[1]
-    step, iteration, t_ns, dt_ns, command = (int(x) for x in msg.data)
-    tick = Tick(step, iteration, t_ns, dt_ns, command)
+    data = [int(x) for x in msg.data]
+    tick = Tick(*data[:5], data[5] if len(data) > 5 else 0)
     _last_tick[:] = [msg, tick]
     return tick
 
@@ -124,13 +143,15 @@ def _data_layout(fields):
     return MultiArrayLayout(dim=[MultiArrayDimension(label=",".join((DATA_HEAD, *fields)), size=size, stride=size)])
 
 
-def encode_data(tick, fields, values, final=True, dt_max_ns=0):
-    """Float64MultiArray ``[step, iteration, t_ns, status, dt_max_ns, *values]``, fields labelled."""
+def encode_data(tick, fields, values, final=True, dt_max_ns=0, status=None):
+    """Float64MultiArray ``[step, iteration, t_ns, status, dt_max_ns, *values]``, fields labelled;
+    ``status`` (one of :data:`_DATA_STATUS`) overrides ``final``."""
     if len(values) != len(fields):
         raise ValueError(f"data has {len(values)} values for {len(fields)} fields {fields}")
     msg = Float64MultiArray()
     msg.layout = _data_layout(tuple(fields))
-    msg.data = [float(tick.step), float(tick.iteration), float(tick.t_ns), 0.0 if final else 1.0, float(dt_max_ns),
+    code = _DATA_STATUS.index(status) if status is not None else (0 if final else 1)
+    msg.data = [float(tick.step), float(tick.iteration), float(tick.t_ns), float(code), float(dt_max_ns),
                 *map(float, values)]
     return msg
 
@@ -142,9 +163,9 @@ def decode_data(msg):
 
 
 def data_report(name, msg):
-    """The :class:`Report` a data message carries (status final or again)."""
+    """The :class:`Report` a data message carries (status final, again, stop or cut)."""
     data = msg.data
-    return Report(name, int(data[0]), int(data[1]), int(data[2]), FINAL if data[3] == 0.0 else AGAIN, int(data[4]))
+    return Report(name, int(data[0]), int(data[1]), int(data[2]), _DATA_STATUS[int(data[3])], int(data[4]))
 
 
 def message_time_ns(msg):

@@ -29,6 +29,15 @@ Modes
     (loads = steady stiffness x gap change): the drive's linear stand-in, over the
     coupling (the plumbing check of the two-way coupling).
 
+Failure (reference 3.3.2): the interface fails when a converged step's minimum clearance
+reaches ``failure_clearance_nm`` (0); the failure (time, place, mechanism: ``head-slap`` when the
+net film force went below zero before it, else ``crush``) goes out on ``air_bearing/failure``
+(diagnostic_msgs/DiagnosticStatus) and, with ``stop_on_failure`` (default), the run ends after
+that step (a normal end: the answer to "does it survive", not an error). Without it the film
+flies on through the contact (floored gap and contact pressure,
+core/airbearing/dynamics/film.py). A film step that cannot be solved asks the clock to retry
+the step with a smaller dt (status ``cut``).
+
 Step size (reference section 2.5): while the minimum clearance is below ``glide_height_nm``
 the participant asks the clock for steps of at most ``near_contact_dt_us`` (0: a tenth of
 the first step's), and for any step again once it rises above.
@@ -52,9 +61,11 @@ time, on commit:
   names the grid extent (``slider_L<m>_W<m>``).
 """
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, WrenchStamped
 from sensor_msgs.msg import Image, JointState
 
+from hdd_sim_ros.core.airbearing.reynolds.transient import FilmStepFailed
 from hdd_sim_ros.core.coupled.interface import FilmSample
 from hdd_sim_ros.lockstep.participant import Result
 from hdd_sim_ros.lockstep.protocol import stamp
@@ -77,11 +88,15 @@ SCHEMA = Schema("air_bearing_solver", (
     Field("pressure_every", "int", 0, minimum=0, doc="publish the pressure map every N steps (0: first only)"),
     Field("exact_jacobian", "bool", False,
           doc="transient: refactor the pressure Jacobian for every trial's derivative (exact Newton)"),
+    Field("failure_clearance_nm", "float", 0.0,
+          doc="the interface fails when the minimum clearance of a converged step reaches this (reference 3.3.2)"),
+    Field("stop_on_failure", "bool", True,
+          doc="end the run at the failing step (false: fly on through the contact, recording it)"),
 ), open_prefixes=("set.",))
 
 TOPICS = (("air_bearing/attitude", JointState), ("air_bearing/force", WrenchStamped),
           ("air_bearing/pressure", Image), ("air_bearing/clearance", PointStamped),
-          ("air_bearing/force_parts", JointState))
+          ("air_bearing/force_parts", JointState), ("air_bearing/failure", DiagnosticStatus))
 
 STEADY_FIELDS = ("fh_m", "pitch_rad", "roll_rad", "min_gap_m", "load_n")
 FILM_FIELDS = ("gap_fh_m", "gap_pitch_rad", "gap_roll_rad", "dq_force_n", "dq_pitch_nm", "dq_roll_nm",
@@ -124,6 +139,18 @@ def pressure_image(pressure_pa, x_m, y_m, t_ns):
     return msg
 
 
+def failure_message(failure, t_ns):
+    """diagnostic_msgs/DiagnosticStatus of an interface failure (the values in SI)."""
+    msg = DiagnosticStatus()
+    msg.level = DiagnosticStatus.ERROR
+    msg.name = "air_bearing_solver/interface"
+    msg.message = (f"interface failure: {failure['mechanism']} at t = {failure['time_s'] * 1e3:.6g} ms, minimum "
+                   f"clearance {failure['clearance_m'] / M_PER_NM:.4g} nm at (x, y) = ({failure['x_m'] * 1e3:.4g}, "
+                   f"{failure['y_m'] * 1e3:.4g}) mm")
+    msg.values = [KeyValue(key="t_ns", value=str(t_ns))] + [KeyValue(key=k, value=str(v)) for k, v in failure.items()]
+    return msg
+
+
 class AirBearingParticipant:
     """Air-bearing participant (see module docstring)."""
 
@@ -145,6 +172,9 @@ class AirBearingParticipant:
         self._near_dt_ns = None
         self._trial = self._committed = None
         self._trial_tick = None
+        self.failure = None           # the interface failure (dict), once the clearance reached the failure gap
+        self._failure_fresh = False
+        self._negative_since_s = None  # first committed time with a net film force below zero
 
     @staticmethod
     def topics():
@@ -176,6 +206,7 @@ class AirBearingParticipant:
 
     # --- lockstep -----------------------------------------------------------------------
     def compute(self, tick, inputs):
+        self._step_time_s = ns_to_s(tick.t_ns)
         if self.result is None:
             self._fly()
         r = self.result
@@ -186,27 +217,49 @@ class AirBearingParticipant:
             self._near_dt_ns = int(round(dt_us * 1e3)) if dt_us > 0 else max(1, tick.dt_ns // 10)
         data = inputs["structural_integrator"]
         gap, rates, residual = np.asarray(data[2:5], float), np.asarray(data[5:8], float), float(data[8])
-        if 0.0 <= residual <= 1.0 and self._trial is not None and self._trial_tick == (tick.step, tick.dt_ns):
+        converged = 0.0 <= residual <= 1.0
+        if converged and self._trial is not None and self._trial_tick == (tick.step, tick.dt_ns):
             # the structure has converged on the film's last answer (its new gap differs from the
             # one that answer was computed at by less than its tolerance): that trial is the
             # step's film, and answering with it again keeps the two consistent
             film, gap, _ = self._trial
             self._trial = (film, gap, rates)
         else:
-            film = self.film.trial(ns_to_s(tick.dt_ns), self.film.theta_s + gap)
+            try:
+                film = self.film.trial(ns_to_s(tick.dt_ns), self.film.theta_s + gap)
+            except FilmStepFailed:   # nothing committed: the clock retries the step with a smaller dt
+                self._trial = None
+                return Result((0.0,) * len(self.fields), cut=True)
             self._trial, self._trial_tick = (film, gap, rates), (tick.step, tick.dt_ns)
         dQ = film.Q - self.film.Q_static
         values = (*gap, *dQ, *film.jacobian.ravel(), film.min_gap_m, *film.min_gap_xy_m,
                   film.positive_force_n, film.negative_force_n, *film.loads)
         glide = self.cfg["glide_height_nm"] * M_PER_NM
         dt_max = self._near_dt_ns if glide > 0 and film.min_gap_m < glide else 0
-        return Result(values, dt_max_ns=dt_max)
+        stop = converged and self._fails(tick, film) and self.cfg["stop_on_failure"]
+        return Result(values, dt_max_ns=dt_max, stop=stop)
+
+    def _fails(self, tick, film):
+        """Whether the converged step's film is at or below the failure clearance; the first
+        time, the failure is recorded (time, place, mechanism: head-slap when the net film
+        force was below zero before it, else crush; reference 3.3.2)."""
+        if film.min_gap_m > self.cfg["failure_clearance_nm"] * M_PER_NM:
+            return False
+        if self.failure is None:
+            mechanism = "head-slap" if self._negative_since_s is not None or film.loads[0] < 0 else "crush"
+            self.failure = {"time_s": ns_to_s(tick.t_ns), "x_m": float(film.min_gap_xy_m[0]),
+                            "y_m": float(film.min_gap_xy_m[1]), "clearance_m": float(film.min_gap_m),
+                            "mechanism": mechanism, "negative_force_since_s": self._negative_since_s}
+            self._failure_fresh = True
+        return True
 
     def commit(self):
         self._steps += 1
         if self.coupled and self._trial is not None:
             self.film.commit()
             self._committed, self._trial = self._trial, None
+            if self._negative_since_s is None and self._committed[0].loads[0] < 0:
+                self._negative_since_s = self._step_time_s
             every = self.cfg["pressure_every"]
             if every and self._steps % every == 0:
                 self._fresh = True
@@ -244,6 +297,9 @@ class AirBearingParticipant:
             split.name = ["positive", "negative", "net"]
             split.effort = [float(parts[0]), float(parts[1]), float(load[0])]
             out += [("air_bearing/clearance", clearance), ("air_bearing/force_parts", split)]
+        if self._failure_fresh:
+            self._failure_fresh = False
+            out.append(("air_bearing/failure", failure_message(self.failure, t_ns)))
         if self._fresh:
             self._fresh = False
             pressure = r.pressure_pa if self._committed is None else self.film.pressure_pa()

@@ -57,7 +57,7 @@ class RampParticipant:
 
     def compute(self, tick, inputs):
         disp, compliance = inputs["structural_integrator"][:2]
-        if tick.iteration == 0:
+        if tick.starts_attempt:
             self._applied = 0.0
         if self.contact.impulsive:
             compliance = 2.0 * compliance  # an impulsive load of f moves the DOF by 2 G f (core/integrate/newmark.py)

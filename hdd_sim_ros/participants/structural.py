@@ -267,7 +267,7 @@ class StructuralParticipant:
             state = self._step(tick.dt_ns, F + self.coupling.load(Q), f_imp)
             return self.coupling.theta(state.u), (state, self._hga_trial)
 
-        if tick.iteration == 0 or self._iface is None:
+        if tick.starts_attempt or self._iface is None:
             self._iface = InterfaceStep(self.coupling, respond, self._film, self.tolerance)
             drift = None
             if self._film is not None and self._film_before is not None:
