@@ -67,7 +67,7 @@ def _drive_scenario(coupled, stiffness):
         structure = {**base, "air_bearing": "coupled", "coupling_tolerance_nm": 1e-6,
                      "coupling_tolerance_urad": 1e-6}
         clock["participants"] = clock["participants"] + ["air_bearing_solver"]
-        film = {"slider": str(FEMTO), "mode": "linear", "grid": GRID, "scheme": "tvd"}
+        film = {"slider": str(FEMTO), "mode": "linear", "grid": GRID, "scheme": "tvd", "stop_on_failure": False}
     else:
         structure = {**base, "drive.air_bearing.enabled": True, "drive.air_bearing.stiffness": stiffness,
                      "drive.air_bearing.damping": None, "drive.air_bearing.preload_n": 0.014709975}
