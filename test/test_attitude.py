@@ -155,18 +155,19 @@ def test_non_convergence_is_reported_not_raised():
 def test_disk_velocity_is_a_rigid_rotation_about_the_disk_centre():
     """Every point moves perpendicular to its radius from the disk centre with speed
     Omega * distance (rigid rotation, exact to 1e-12); at the slider centre (U, V) =
-    Omega R (cos skew, sin skew). The disk centre in slider coordinates is
-    (L/2 + R sin skew, W/2 - R cos skew) (module docstring)."""
+    Omega R (cos skew, -sin skew), CML's skew sign (issue 12: U = Omega (R cos s + eta),
+    V = -Omega (R sin s + xi)). The disk centre in slider coordinates is
+    (L/2 - R sin skew, W/2 - R cos skew) (module docstring)."""
     L, W, R, om, sk = 0.85e-3, 0.7e-3, 25e-3, 1047.0, 0.1
     x, y = np.meshgrid(np.linspace(0, L, 5), np.linspace(0, W, 4))
     U, V = disk_velocity(x, y, length_m=L, width_m=W, radius_m=R, omega_rad_s=om, skew_rad=sk)
-    cx, cy = L / 2 + R * np.sin(sk), W / 2 - R * np.cos(sk)
+    cx, cy = L / 2 - R * np.sin(sk), W / 2 - R * np.cos(sk)
     rx, ry = x - cx, y - cy
     np.testing.assert_allclose(np.hypot(U, V), om * np.hypot(rx, ry), rtol=1e-12)
     np.testing.assert_allclose(U * rx + V * ry, 0.0, atol=1e-12 * om * R * R)
     Uc, Vc = disk_velocity(L / 2, W / 2, length_m=L, width_m=W, radius_m=R, omega_rad_s=om,
                            skew_rad=sk)
-    assert (float(Uc), float(Vc)) == pytest.approx((om * R * np.cos(sk), om * R * np.sin(sk)))
+    assert (float(Uc), float(Vc)) == pytest.approx((om * R * np.cos(sk), -om * R * np.sin(sk)))
 
 
 def test_newton_krylov_steps_reach_the_same_attitude_as_fresh_lu_steps(monkeypatch):
@@ -200,3 +201,25 @@ def test_newton_krylov_steps_reach_the_same_attitude_as_fresh_lu_steps(monkeypat
     assert nk.roll_rad == pytest.approx(lu.roll_rad, rel=1e-4, abs=1e-12)
     np.testing.assert_allclose(nk.stiffness, lu.stiffness, rtol=1e-4,
                                atol=1e-4 * np.abs(lu.stiffness).max())
+
+
+def test_shear_moment_of_the_design_file_raises_fh_by_about_one_and_a_half_percent():
+    """operating.shear_moment (default on, as CML) on the pico taper-flat: the ABS drag,
+    applied a slider thickness below the pivot, tilts the nose down, so pitch falls and FH
+    rises; the format note (shared/reference/cml_rail_format.md) gives "about 1.5 %" in
+    FH, and CML's own tfc3 runs in issue 12 show the same direction (769: FH 6.933 ->
+    7.045 nm, +1.6 %; pitch 126.14 -> 123.11 urad). Bounds 1.0-2.0 % around the note's
+    value; measured 1.36 % here, 1.35 % on the 129 and 257 grids of the same family.
+    The flag travels on the loaded case: fly_case needs no argument for it."""
+    from pathlib import Path
+
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
+
+    pico = Path(__file__).resolve().parents[1] / "config" / "sliders" / "pico_taper_flat.yaml"
+    on = load_case(slider=pico)
+    off = load_case(slider=pico, overrides={"operating.shear_moment": False})
+    assert on.conditions.shear_moment and not off.conditions.shear_moment
+    r_on, r_off = fly_case(on, grid=(65, 65)), fly_case(off, grid=(65, 65))
+    assert r_on.converged and r_off.converged
+    assert 0.010 < r_on.fh_m / r_off.fh_m - 1.0 < 0.020
+    assert r_on.pitch_rad < r_off.pitch_rad

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hdd_sim_ros.core.airbearing.design.cml_import import load_cml
+from hdd_sim_ros.core.airbearing.design.cml_import import CML_GRAVITY_M_S2, load_cml
 from hdd_sim_ros.core.airbearing.design.slider_file import load_slider, save_slider
 
 TFC3 = Path(__file__).resolve().parents[1] / "config" / "cml_cases" / "tfc3"
@@ -74,10 +74,13 @@ def test_wall_4_slopes_leading_pad_edge_into_step(case):
 
 
 def test_operating_conditions_match_run_dat(case):
-    """run.dat: f0 8.0E-004 kgf, radius 2.7E-002 m, skew 5.5 deg, 1.0E+004 rpm, xf0 6.3E-005,
-    xfs 0.32 uN m, imodel 3 (Fukui-Kaneko), nx ny 193 193, hm 5E-9 pitch 1E-4."""
+    """run.dat: f0 8.0E-004 kgf (CML's g, 9.81 m/s^2, cml_import docstring), radius 2.7E-002 m,
+    skew 5.5 deg (CML's sign, kept), 1.0E+004 rpm, xf0 6.3E-005, xfs 0.32 uN m, imodel 3
+    (Fukui-Kaneko), hm 5E-9 pitch 1E-4; the shear moment on, as CML."""
     c = case.conditions
-    assert c.preload_n == pytest.approx(0.8e-3 * 9.80665, rel=1e-12)
+    assert CML_GRAVITY_M_S2 == 9.81
+    assert c.preload_n == pytest.approx(0.8e-3 * 9.81, rel=1e-12)
+    assert c.shear_moment is True
     assert c.radius_m == pytest.approx(0.027)
     assert c.skew_rad == pytest.approx(math.radians(5.5))
     assert c.rpm == 10000
@@ -85,7 +88,6 @@ def test_operating_conditions_match_run_dat(case):
     assert c.pitch_torque_nm == pytest.approx(0.32e-6) and c.roll_torque_nm == 0.0
     assert c.slip == "fukui_kaneko"
     assert case.forces is None           # icmodel 0, use_imf 0, elecpot 0
-    assert case.solver["nx"] == 193 and case.solver["ny"] == 193
     assert case.solver["initial_fh_m"] == 5e-9 and case.solver["initial_pitch_rad"] == 1e-4
 
 
@@ -139,11 +141,90 @@ def test_export_to_yaml_and_reload_gives_same_recess(case, tmp_path):
     assert back.solver == pytest.approx(case.solver)
 
 
-def test_cml_adaptive_grid_maps_to_the_accurate_solver(case, tmp_path):
-    """run.dat Solution Control iadpt = 1 (tfc3) -> grid adaptive with the tvd flux, this
-    solver's counterpart of CML's adaptive grid; iadpt = 0 -> the solver's defaults."""
-    assert (case.solver["grid"], case.solver["scheme"]) == ("adaptive", "tvd")
-    assert (case.solver["nx"], case.solver["ny"]) == (193, 193)
+def test_cml_grid_settings_leave_the_accurate_default(case, tmp_path):
+    """run.dat's nx, ny and adaptive flag size CML's own grid (cml_import docstring,
+    difference 1): an import names no solver grid, so it flies on the accurate preset,
+    with iadpt 1 (tfc3) and 0 alike; ``--set solver.nx=...`` still sets one."""
+    from hdd_sim_ros.core.airbearing.steady.fly import load_case, solver_settings
+    from hdd_sim_ros.core.airbearing.design.slider_file import SOLVER_PRESETS
+    assert not {"nx", "ny", "grid", "scheme"} & set(case.solver)
+    assert solver_settings(case) == {**SOLVER_PRESETS["accurate"], **case.solver}
     folder = _copy_with(tmp_path, b" 1      1       0       1       1", b" 1      1       0       0       1")
-    solver = load_cml(folder).solver
-    assert "grid" not in solver and "scheme" not in solver
+    assert load_cml(folder).solver == case.solver
+    assert solver_settings(load_case(cml_dir=TFC3, overrides={"solver.nx": 257}))["nx"] == 257
+
+
+@pytest.mark.parametrize("old,new,field", [
+    (b"0.0000E+000    0.0000E+000    0\n", b"0.0000E+000    0.0000E+000    1\n", "usestiff"),
+    (b"6.0000E+000    1.0000E+000", b"6.0000E+000    0.9000E+000", "accommodation"),
+    (b"  0              25.000000", b"  1              25.000000", "do_humidity"),
+])
+def test_physics_this_solver_does_not_model_is_refused_by_name(tmp_path, old, new, field):
+    """An importer that silently changes a design's physics is worse than none (issue 12)."""
+    assert (TFC3 / "run.dat").read_bytes().count(old) == 1
+    with pytest.raises(ValueError, match=field):
+        load_cml(_copy_with(tmp_path, old, new))
+
+
+PICO_RAIL_DAT = """symmetric two-rail taper-flat pico (config/sliders/pico_taper_flat.yaml as rail.dat)
+written by test_cml_import.py
+1.2500E-003  1.0000E-003  3.0000E-004
+ 2  0
+ 4  1
+0.0000E+000  5.0000E-005  0
+1.2500E-003  5.0000E-005  0
+1.2500E-003  2.5000E-004  0
+0.0000E+000  2.5000E-004  0
+0.0000E+000
+ 4  1
+0.0000E+000  7.5000E-004  0
+1.2500E-003  7.5000E-004  0
+1.2500E-003  9.5000E-004  0
+0.0000E+000  9.5000E-004  0
+0.0000E+000
+2.0000E-004  1.0000E-002  1.0000E-005
+2.5000E-008  0.0000E+000  0.0000E+000
+ 1.2400E-003  1.2400E-003  6.2500E-004  1.0000E-004
+ 1.5000E-004  8.5000E-004  5.0000E-004  5.0000E-004
+"""
+
+
+def _pico_cml(folder: Path, skew_deg: float) -> Path:
+    """The pico taper-flat (symmetric about y = W/2) as a CML pair: tfc3's run.dat with
+    the pico's operating point (20 mm, 5400 rpm, 3.5 gf, no offset or torque) at ``skew_deg``."""
+    folder.mkdir()
+    (folder / "rail.dat").write_text(PICO_RAIL_DAT)
+    text = (TFC3 / "run.dat").read_bytes()
+    for old, new in [(b"2.7000E-002", b"2.0000E-002"), (b"5.5000E+000", f"{skew_deg:.4E}".encode()),
+                     (b"1.0000E+004", b"5.4000E+003"), (b"8.0000E-004    6.3000E-005", b"3.5000E-003    0.0000E+000"),
+                     (b"3.2000E-001", b"0.0000E+000"), (b"5.0000E-009    1.0000E-004", b"5.0000E-008    1.5000E-004")]:
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    (folder / "run.dat").write_bytes(text)
+    return folder
+
+
+def test_positive_cml_skew_rolls_a_symmetric_slider_od_side_down(tmp_path):
+    """Skew sign pinned (issue 12): CML's field V = -Omega (R sin s + xi) sends the air
+    toward the ID (-y) at s > 0, so the ID side of a symmetric slider carries more pressure
+    and the OD side comes down: roll > 0 (gap - roll (y - W/2)), as CML's own +32.8 urad
+    on a symmetric femto at +10 deg (issue 12). At -10 deg the roll is negative, and the
+    zero-skew roll (the OD's higher speed lifts the OD side: < 0) lies between. The same
+    number as ``skew_deg`` in a design file means the same. Coarse 33 x 33 grid: the sign
+    is many times the grid error there (|roll| > 2 urad against ~0.3 urad grid changes)."""
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
+
+    coarse = dict(grid=(33, 33), grid_options={}, scheme="power_law")
+    roll = {}
+    for s in (10.0, 0.0, -10.0):
+        case = load_cml(_pico_cml(tmp_path / f"skew{s:+.0f}", s))
+        assert case.conditions.skew_rad == pytest.approx(math.radians(s))
+        r = fly_case(case, **coarse)
+        assert r.converged, r.message
+        roll[s] = r.roll_rad
+    assert roll[10.0] > 2e-6
+    assert roll[-10.0] < roll[0.0] < 0.0 < roll[10.0]
+    pico = Path(__file__).resolve().parents[1] / "config" / "sliders" / "pico_taper_flat.yaml"
+    yaml_case = load_case(slider=pico, overrides={"operating.skew_deg": 10.0})
+    assert yaml_case.conditions.skew_rad == pytest.approx(math.radians(10.0))
+    assert fly_case(yaml_case, **coarse).roll_rad > 2e-6

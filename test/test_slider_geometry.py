@@ -226,6 +226,7 @@ def _edit(path, value):
     (("slider", "lenght_mm"), 1.0, ["lenght_mm", "unknown", "length_mm"]),
     (("operating", "rpm"), KeyError, ["operating.rpm", "required"]),
     (("operating", "slip"), "second", ["operating.slip", "fukui_kaneko"]),
+    (("operating", "shear_moment"), "yes", ["operating.shear_moment", "boolean"]),
     (("rails", 0, "plane_depths_um"), [0, 0, 0], ["rails[0]", "exactly one"]),
 ])
 def test_bad_design_is_rejected_naming_the_field(path, value, words):
@@ -238,3 +239,13 @@ def test_bad_design_is_rejected_naming_the_field(path, value, words):
 def test_unknown_override_key_lists_valid_keys():
     with pytest.raises(ValueError, match="operating.rmp.*valid keys here: rpm"):
         load_slider(SLIDERS / "femto_multidepth.yaml", {"operating.rmp": 1})
+
+
+def test_shear_moment_is_on_unless_the_design_says_off():
+    """operating.shear_moment: default true, as CML Air (issue 12); false is kept; the
+    YAML round trip writes it."""
+    from hdd_sim_ros.core.airbearing.design.slider_file import case_to_dict
+    on = load_slider(SLIDERS / "pico_taper_flat.yaml")
+    off = load_slider(SLIDERS / "pico_taper_flat.yaml", {"operating.shear_moment": "false"})
+    assert on.conditions.shear_moment is True and off.conditions.shear_moment is False
+    assert case_to_dict(off)["operating"]["shear_moment"] is False

@@ -33,9 +33,7 @@ operating:
   preload_gf: 3.5
   slip: fukui_kaneko
   air: {standard_air: true, temperature_c: 25.0}
-solver:
-  nx: 129
-  ny: 129
+solver:               # grid and scheme: the accurate default (config/sliders/README.md)
   initial_fh_nm: 50.0
   initial_pitch_urad: 150.0
   initial_roll_urad: 0.0

@@ -10,24 +10,62 @@ File format: ``shared/reference/cml_rail_format.md`` (the spec of this module).
   ``p0(pa)``, ``f0(kg)``, ...) inside the named section, not by fixed line numbers. Read as
   latin-1 (CML writes the micro sign in some headers).
 
-Units converted: preload kgf -> N (g = 9.80665 m/s^2), torques uN m -> N m, skew deg -> rad.
-Standard air (``use_standard_air`` != 0 in the Additional Parameters block, the default)
-replaces p0, mean free path and viscosity by :func:`slider_file.standard_air` at
-``temperature``. Slip codes: :data:`SLIP_CODES`; other codes raise ValueError.
-Partial contact: ``icmodel`` 0 = off, 1 = Greenwood-Williamson; ``eyoung`` and ``pratio``
-are taken as the Young's modulus and Poisson ratio of both surfaces, so the Hertz composite
-modulus is E' = E / (2 (1 - nu^2)) (an assumption: CML's manual is not at hand).
+Conventions taken over at this boundary, once (so a design means what it meant in CML):
+
+* skew: CML's sign, kept as is (:mod:`..reynolds.disk_velocity` uses CML's field
+  U = Omega (R cos s + eta), V = -Omega (R sin s + xi));
+* preload kgf -> N with CML's gravity constant :data:`CML_GRAVITY_M_S2` (9.81 m/s^2; an
+  assumption from CML's documented kgf unit and its usual value, not checked against its
+  source, which this project does not read; it differs from the standard 9.80665 by 0.03 %),
+  torques uN m -> N m, skew deg -> rad;
+* shear moment on (``conditions.shear_moment``): CML adds the ABS shear force times the
+  slider thickness to the pitch and roll moments (format note; a rail.dat thickness ~0
+  turns it off there and here alike);
+* standard air (``use_standard_air`` != 0 in the Additional Parameters block, the default)
+  replaces p0, mean free path and viscosity by :func:`slider_file.standard_air` at
+  ``temperature``. Slip codes: :data:`SLIP_CODES`; other codes raise ValueError.
+* partial contact: ``icmodel`` 0 = off, 1 = Greenwood-Williamson; ``eyoung`` and ``pratio``
+  are taken as the Young's modulus and Poisson ratio of both surfaces, so the Hertz
+  composite modulus is E' = E / (2 (1 - nu^2)) (an assumption: CML's manual is not at hand).
+
+Refused (ValueError naming the field), because this solver would silently fly other
+physics: altitude != 0, suspension stiffness in the balance (``usestiff`` != 0), an
+accommodation coefficient != 1, humidity (``do_humidity`` != 0).
+
+Remaining modelling differences from CML Air (what a user comparing numbers must know):
+
+1. grid: CML's adaptive grid moves whole grid lines by its pressure-gradient criterion;
+   an import flies on this solver's accurate default instead (``solver.preset``
+   ``accurate``, :data:`.slider_file.SOLVER_PRESETS`: a 33 x 33 flight picks the rail
+   edges with steep pressure and the grid is graded toward them). run.dat's grid sections
+   (``nx``, ``ny``, ``iadpt``, ``nsx``, ``dxr``, mesh refinement regions, ``isymm``) and
+   the multigrid/scheme codes (``ischeme``, ``mgnest``) size and steer CML's own
+   discretisation and are not used: CML's 193 x 193 is not this solver's 193 x 193.
+2. discretisation: finite volumes with exact strip integrals of the gap over the faces
+   (:mod:`..reynolds.face_integrals`) and a second-order upwind (tvd) flux; CML samples
+   the gap at the grid. Converged results agree; single grids differ by their errors.
+3. Fukui-Kaneko flow factor: this solver's fit (:mod:`..reynolds.flow_factor`, within
+   0.83 % of a linearized-BGK solution), not CML's table.
+4. shear force: Couette mu U / (h + 2 lambda) plus Poiseuille -h/2 grad p at the nodes,
+   summed over the control volumes (:class:`..steady.balance.ForceBalance`).
+5. wall profiles: the rule of :mod:`.geometry` (a wall descends to the level around its
+   rail and a deeper etch removes it) is ours; the format note does not state CML's.
+6. the equilibrium tolerance ``emax`` is used as this solver's relative force/moment
+   tolerance; the Reynolds residual tolerance ``akmax`` is recorded but the Newton solve
+   has its own (1e-8 pressure update).
 """
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
-from hdd_sim_ros.units import STANDARD_GRAVITY_M_S2
 from hdd_sim_ros.core.airbearing.design.conditions import AirProperties, OperatingConditions
 from hdd_sim_ros.core.airbearing.design.geometry import Rail, SliderGeometry, WallProfile
 from hdd_sim_ros.core.airbearing.reynolds.interface_forces import InterfaceForces
 from hdd_sim_ros.core.airbearing.design.slider_file import NM_PER_UNM, SliderCase, standard_air
+
+CML_GRAVITY_M_S2 = 9.81
+"""g of CML's kgf preload (module docstring: assumed value)."""
 
 SLIP_CODES = {0: "continuum", 1: "first_order", 3: "fukui_kaneko"}
 """CML Reynolds-equation ``imodel`` code -> our slip model name (codes from the CML note)."""
@@ -182,22 +220,32 @@ def read_run_dat(path, run: int = 0) -> tuple[OperatingConditions, InterfaceForc
         raise ValueError(f"{path}: altitude {altitude} m: only sea level (0) is supported; set altitudes to 0")
     p0, mfp, mu = rd.values(rd.section("air"), "p0", "air p0 al vis")[:3]
     load = rd.section("load")
-    f0, xf0, yf0 = rd.values(load, "f0", "preload and offsets")[:3]
+    load_line = rd.values(load, "f0", "preload and offsets")
+    f0, xf0, yf0 = load_line[:3]
+    if len(load_line) >= 6 and int(load_line[5]) != 0:
+        raise ValueError(f"{path}: Load Parameters usestiff = {int(load_line[5])}: suspension pitch/roll "
+                         "stiffness in the balance is not modelled; set usestiff to 0")
     torques = rd.values(load, "xfs", "pitch/roll torques")
     rey = rd.values(rd.section("reynolds"), "ischeme", "Reynolds equation options")
     slip_code = int(rey[1])
     if slip_code not in SLIP_CODES:
         raise ValueError(f"{path}: Reynolds equation slip model code {slip_code} is not supported; "
                          f"known codes: {', '.join(f'{k} ({v})' for k, v in SLIP_CODES.items())}")
+    if len(rey) >= 6 and rey[5] != 1.0:
+        raise ValueError(f"{path}: Reynolds equation accommodation = {rey[5]!r}: only 1 (full "
+                         "accommodation) is modelled; set it to 1")
     extra = rd.additional()
+    if extra.get("do_humidity", 0) != 0:
+        raise ValueError(f"{path}: Additional Parameters do_humidity = {extra['do_humidity']!r}: humid air "
+                         "is not modelled; set do_humidity to 0")
     if extra.get("use_standard_air", 1) != 0:
         air = standard_air(extra.get("temperature", 25.0))
     else:
         air = AirProperties(p0, mfp, mu)
     conditions = OperatingConditions(
-        rpm=rpm, radius_m=radius, skew_rad=math.radians(skew_deg), preload_n=f0 * STANDARD_GRAVITY_M_S2,
+        rpm=rpm, radius_m=radius, skew_rad=math.radians(skew_deg), preload_n=f0 * CML_GRAVITY_M_S2,
         load_offset_x_m=xf0, load_offset_y_m=yf0, pitch_torque_nm=torques[0] * NM_PER_UNM,
-        roll_torque_nm=torques[1] * NM_PER_UNM, air=air, slip=SLIP_CODES[slip_code])
+        roll_torque_nm=torques[1] * NM_PER_UNM, air=air, slip=SLIP_CODES[slip_code], shear_moment=True)
     contact = rd.section("contact")
     icmodel, sigma, density, ham_a, ham_b = rd.values(contact, "icmodel", "partial contact model")[:5]
     radius_asp, young, _yield, volt = rd.values(contact, "rdsasp", "asperity radius, modulus")[:4]
@@ -213,23 +261,12 @@ def read_run_dat(path, run: int = 0) -> tuple[OperatingConditions, InterfaceForc
             voltage_v=volt, contact=CONTACT_CODES[int(icmodel)], asperity_sigma_m=sigma,
             asperity_density_per_m2=density, asperity_radius_m=radius_asp,
             composite_modulus_pa=young / (2.0 * (1.0 - poisson ** 2)))
-    grid = rd.values(rd.section("grid control"), "nx", "grid nx ny")
-    solver = {"nx": int(grid[0]), "ny": int(grid[1]), "initial_fh_m": att[0], "initial_pitch_rad": att[1],
-              "initial_roll_rad": att[2], "equilibrium_tolerance": torques[2], "reynolds_tolerance": rey[2]}
-    if _adaptive_grid(rd):
-        # CML's adaptive grid -> this solver's accurate counterpart: pressure-adapted graded
-        # grid with the second-order flux (config/sliders/README.md, accuracy)
-        solver.update(grid="adaptive", scheme="tvd")
+    # CML's nx, ny (Grid Control) size CML's own grid; this solver's accurate default
+    # (:data:`.slider_file.SOLVER_PRESETS`) is chosen for its discretisation instead
+    # (module docstring, difference 1); ``--set solver.nx=...`` still sets it
+    solver = {"initial_fh_m": att[0], "initial_pitch_rad": att[1], "initial_roll_rad": att[2],
+              "equilibrium_tolerance": torques[2], "reynolds_tolerance": rey[2]}
     return conditions, forces, solver
-
-
-def _adaptive_grid(rd) -> bool:
-    """``Solution Control`` iadpt != 0 (CML's adaptive grid); False if the line is absent."""
-    try:
-        control = rd.values(rd.section("solution control"), "istiff", "solution control")
-    except ValueError:
-        return False
-    return len(control) >= 4 and int(control[3]) != 0
 
 
 def load_cml(folder, run: int = 0) -> SliderCase:

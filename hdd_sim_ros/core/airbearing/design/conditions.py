@@ -40,7 +40,8 @@ class OperatingConditions:
     ----------
     rpm : disk speed (rev/min)
     radius_m : radial position of the slider centre (x = L/2, y = W/2) on the disk (m)
-    skew_rad : skew angle (rad), CML sign convention
+    skew_rad : skew angle (rad), CML's sign: > 0 sends the air toward -y, the ID
+        (:mod:`..reynolds.disk_velocity`)
     preload_n : suspension preload pushing the slider toward the disk (N)
     load_offset_x_m, load_offset_y_m : load point relative to the slider centre (m)
     pitch_torque_nm, roll_torque_nm : static pitch and roll torques of the suspension (N m)
@@ -48,6 +49,11 @@ class OperatingConditions:
     slip : one of :data:`SLIP_MODELS`
     disk_pattern : None (smooth disk) or a :class:`.bpm.BitPattern` (bit-patterned media;
         the gaps are then measured to the island tops)
+    shear_moment : add the ABS shear force times the slider thickness (the pivot height)
+        to the pitch and roll moments, as CML Air does (:class:`..steady.balance.ForceBalance`).
+        The dataclass default is off (the pressure-only balance of the reference's
+        equations, what the closed-form tests check); the design file
+        (``operating.shear_moment``) and the CML importer default it on.
     """
 
     rpm: float
@@ -61,12 +67,15 @@ class OperatingConditions:
     air: AirProperties = AirProperties()
     slip: str = "fukui_kaneko"
     disk_pattern: object = None
+    shear_moment: bool = False
 
     def __post_init__(self):
         for name in ("rpm", "radius_m"):
             require_positive(f"conditions.{name}", getattr(self, name))
         if self.preload_n < 0:
             raise ValueError(f"conditions.preload_n: must be >= 0, got {self.preload_n!r}")
+        if not isinstance(self.shear_moment, bool):
+            raise ValueError(f"conditions.shear_moment: must be true or false, got {self.shear_moment!r}")
         if self.slip not in SLIP_MODELS:
             raise ValueError(f"conditions.slip: {self.slip!r} unknown; valid: {', '.join(SLIP_MODELS)}")
 

@@ -34,6 +34,9 @@ SUTHERLAND_C1 = 1.458e-6                    # Pa s K^-1/2, Sutherland's law for 
 SUTHERLAND_S_K = 110.4                      # K
 ZERO_CELSIUS_K = 273.15
 
+SHEAR_MOMENT_DEFAULT = True
+"""``operating.shear_moment`` when a design file says nothing: on, as CML Air (issue 12)."""
+
 KG_PER_GRAM = 1.0e-3
 NM_PER_UNM = 1.0e-6                         # 1 uN m = 1e-6 N m
 
@@ -89,7 +92,7 @@ SCHEMA = {
     "operating": {"rpm": (True, NUM), "radius_mm": (True, NUM), "skew_deg": (False, NUM),
                   "preload_gf": (True, NUM), "load_offset_x_mm": (False, NUM), "load_offset_y_mm": (False, NUM),
                   "pitch_torque_unm": (False, NUM), "roll_torque_unm": (False, NUM), "slip": (False, STR),
-                  "air": (False, MAP), "disk_pattern": (False, MAP)},
+                  "air": (False, MAP), "disk_pattern": (False, MAP), "shear_moment": (False, BOOL)},
     "operating.disk_pattern": {"height_nm": (True, NUM), "island_diameter_nm": (True, NUM), "pitch_nm": (True, NUM)},
     "operating.air": {"standard_air": (False, BOOL), "temperature_c": (False, NUM), "ambient_kpa": (False, NUM),
                       "mean_free_path_nm": (False, NUM), "viscosity_pa_s": (False, NUM)},
@@ -102,15 +105,26 @@ SCHEMA = {
     "solver": {"nx": (False, INT), "ny": (False, INT), "initial_fh_nm": (False, NUM),
                "initial_pitch_urad": (False, NUM), "initial_roll_urad": (False, NUM),
                "equilibrium_tolerance": (False, NUM), "reynolds_tolerance": (False, NUM),
-               "scheme": (False, STR), "grid": (False, STR)},
+               "scheme": (False, STR), "grid": (False, STR), "preset": (False, STR)},
 }
 SOLVER_KEYS = {"nx": ("nx", 1), "ny": ("ny", 1), "initial_fh_nm": ("initial_fh_m", M_PER_NM),
                "initial_pitch_urad": ("initial_pitch_rad", RAD_PER_URAD),
                "initial_roll_urad": ("initial_roll_rad", RAD_PER_URAD),
                "equilibrium_tolerance": ("equilibrium_tolerance", 1), "reynolds_tolerance": ("reynolds_tolerance", 1),
-               "scheme": ("scheme", 1), "grid": ("grid", 1)}
+               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1)}
 """YAML solver key -> (SI key in SliderCase.solver, factor)."""
-SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive")}
+SOLVER_PRESETS = {
+    # within 0.5 % of the grid-converged FH and load (config/sliders/README.md, accuracy)
+    "accurate": {"nx": 193, "ny": 193, "scheme": "tvd", "grid": "adaptive"},
+    # the former defaults: 3-10x faster, FH 1-3 % off and not a convergent family
+    "fast": {"nx": 129, "ny": 129, "scheme": "power_law", "grid": "uniform"},
+    "coarse": {"nx": 65, "ny": 65, "scheme": "power_law", "grid": "uniform"},
+}
+"""Named solver settings (``solver.preset``); keys given in the file win over the preset's."""
+DEFAULT_PRESET = "accurate"
+"""The preset of a design (or CML import) that names none: accurate by default (issue 12)."""
+SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive"),
+                  "preset": tuple(SOLVER_PRESETS)}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
 FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamaker_a_j", 1.0),
               "hamaker_b_jm6": ("hamaker_b_jm6", 1.0), "electrostatic": ("electrostatic", None),
@@ -302,7 +316,7 @@ def _conditions(o: dict) -> OperatingConditions:
         preload_n=o["preload_gf"] * KG_PER_GRAM * STANDARD_GRAVITY_M_S2,
         load_offset_x_m=o.get("load_offset_x_mm", 0.0) * M_PER_MM, load_offset_y_m=o.get("load_offset_y_mm", 0.0) * M_PER_MM,
         pitch_torque_nm=o.get("pitch_torque_unm", 0.0) * NM_PER_UNM, roll_torque_nm=o.get("roll_torque_unm", 0.0) * NM_PER_UNM,
-        air=air, slip=slip, disk_pattern=pattern)
+        air=air, slip=slip, disk_pattern=pattern, shear_moment=o.get("shear_moment", SHEAR_MOMENT_DEFAULT))
 
 
 def case_from_dict(raw: dict, source: str = "") -> SliderCase:
@@ -384,7 +398,7 @@ def case_to_dict(case: SliderCase) -> dict:
         "preload_gf": c.preload_n / (KG_PER_GRAM * STANDARD_GRAVITY_M_S2),
         "load_offset_x_mm": c.load_offset_x_m * mm, "load_offset_y_mm": c.load_offset_y_m * mm,
         "pitch_torque_unm": c.pitch_torque_nm / NM_PER_UNM, "roll_torque_unm": c.roll_torque_nm / NM_PER_UNM,
-        "slip": c.slip,
+        "slip": c.slip, "shear_moment": c.shear_moment,
         "air": {"standard_air": False, "ambient_kpa": c.air.ambient_pa / 1e3,
                 "mean_free_path_nm": c.air.mean_free_path_m * nm, "viscosity_pa_s": c.air.viscosity_pa_s}}
     if c.disk_pattern is not None:

@@ -13,7 +13,8 @@ Sign conventions (stated because CML's are not in the format note):
   increase roll (lift the y = 0 side). The suspension torques are counted like the
   preload: a positive ``pitch_torque_nm`` pushes the leading edge toward the disk, so the
   bearing must supply M_pitch = pitch_torque_nm (likewise roll).
-* ``shear_moment=True`` adds the ABS shear force (Couette mu U/(h + 2 lambda) for slip
+* ``shear_moment`` (``conditions.shear_moment`` unless the argument overrides it) adds the
+  ABS shear force (Couette mu U/(h + 2 lambda) for slip
   models, mu U/h for continuum, plus the Poiseuille part -h/2 grad p) acting at the ABS, a
   slider thickness t below the pivot: a shear force toward the trailing edge tilts the nose
   down, hence ``-t F_shear_x`` (and ``-t F_shear_y`` in roll).
@@ -273,7 +274,7 @@ def _adapt(geometry, conditions, grid_options, initial, forces, shear_moment, to
 
 
 def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
-                   shear_moment: bool = False, tol: float = 1e-4, *, velocity=None,
+                   shear_moment: bool | None = None, tol: float = 1e-4, *, velocity=None,
                    max_iter: int = 40, sequencing: bool = True,
                    grid_options: dict | None = None,
                    scheme: str = DEFAULT_SCHEME) -> AttitudeResult:
@@ -286,7 +287,9 @@ def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
     grid : :class:`.grid.Grid`, or (nx, ny) for :func:`.grid.make_grid`; default (129, 129)
     initial : (fh_m, pitch_rad, roll_rad) or an AttitudeResult; default (15 nm, 100 urad, 0)
     forces : None or an object with ``pressure_pa(gap_m) -> ndarray`` (interface forces)
-    shear_moment : add the ABS shear force times the slider thickness to the moments
+    shear_moment : add the ABS shear force times the slider thickness to the moments;
+        None (default) takes ``conditions.shear_moment`` (on for design files and CML
+        imports unless they say otherwise), True/False overrides it
     tol : tolerance on |F - preload|/preload and |M - torque|/(preload L)
     velocity : None (rotating disk) or callable (x_m, y_m) -> (U, V) in m/s
     sequencing : fly first on grids with half, a quarter, ... the intervals (while

@@ -18,10 +18,16 @@ class ForceBalance:
     """Loads (F, M_pitch, M_roll) of a pressure field at an attitude, on one setup: the
     film pressure (and the interface forces, and with ``shear_moment`` the ABS shear force
     times the slider thickness) integrated about the load point (slider centre plus the
-    load offsets). ``wP`` (3, n) maps P - 1 to the pressure's part."""
+    load offsets). ``wP`` (3, n) maps P - 1 to the pressure's part.
+
+    ``shear_moment`` None takes ``conditions.shear_moment`` (the loaded case's choice:
+    ``operating.shear_moment`` of a design file, on for a CML import); True/False overrides it.
+    """
 
     def __init__(self, setup, conditions, geometry, forces, shear_moment, velocity):
         g = setup.sampling.grid
+        if shear_moment is None:
+            shear_moment = bool(getattr(conditions, "shear_moment", False))
         self.setup, self.c, self.forces, self.shear = setup, conditions, forces, shear_moment
         self.g = g
         self.area = g.cv_area_m2()

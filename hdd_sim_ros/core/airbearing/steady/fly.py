@@ -1,16 +1,34 @@
 """Fly a slider case: map a :class:`~.slider_file.SliderCase`'s solver options onto
-:func:`~.attitude.solve_attitude` (one place for the CLI, the node and scripts)."""
+:func:`~.attitude.solve_attitude` (one place for the CLI, the node and scripts).
+
+A case that names no solver settings gets the ``accurate`` preset
+(:data:`~.slider_file.SOLVER_PRESETS`: the pressure-adapted graded family with the tvd
+flux at 193 x 193, within 0.5 % of the grid-converged FH and load); ``solver.preset: fast``
+or ``coarse`` give the quick settings by name, and any key the case gives wins over its
+preset. The physics options (shear moment, slip, ...) travel on ``case.conditions``.
+"""
 from __future__ import annotations
 
+from hdd_sim_ros.core.airbearing.design.slider_file import DEFAULT_PRESET, SOLVER_PRESETS
 from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
 
-DEFAULT_GRID = (129, 129)
+DEFAULT_SOLVER = SOLVER_PRESETS[DEFAULT_PRESET]
+"""Solver settings of a case that names none."""
+
+
+def solver_settings(case) -> dict:
+    """The case's solver options over its preset's (``accurate`` unless it names one)."""
+    s = dict(case.solver or {})
+    name = s.pop("preset", DEFAULT_PRESET)
+    if name not in SOLVER_PRESETS:
+        raise ValueError(f"solver.preset: {name!r} unknown; valid: {', '.join(SOLVER_PRESETS)}")
+    return {**SOLVER_PRESETS[name], **s}
 
 
 def fly_case(case, **options):
     """Steady flying attitude of ``case`` (an :class:`~.attitude.AttitudeResult`).
 
-    ``case.solver`` may hold ``nx``, ``ny`` (grid nodes), ``initial_fh_m``,
+    ``case.solver`` (over its preset, :func:`solver_settings`) may hold ``nx``, ``ny`` (grid nodes), ``initial_fh_m``,
     ``initial_pitch_rad``, ``initial_roll_rad`` (starting attitude),
     ``equilibrium_tolerance`` (relative force/moment balance), ``scheme`` (face flux:
     ``power_law``, ``tvd``, ``exponential``) and ``grid`` (``uniform``, or ``adaptive``: nested
@@ -18,8 +36,8 @@ def fly_case(case, **options):
     use n - 1 = 64 k nodes, e.g. 193); ``options`` are passed to
     :func:`~.attitude.solve_attitude` and win over the case's values.
     """
-    s = dict(case.solver or {})
-    kwargs = {"grid": (int(s.get("nx", DEFAULT_GRID[0])), int(s.get("ny", DEFAULT_GRID[1]))),
+    s = solver_settings(case)
+    kwargs = {"grid": (int(s["nx"]), int(s["ny"])),
               "forces": case.forces if case.forces is not None and case.forces.any else None}
     if "initial_fh_m" in s:
         kwargs["initial"] = (float(s["initial_fh_m"]), float(s.get("initial_pitch_rad", 100e-6)),
