@@ -228,3 +228,22 @@ def test_positive_cml_skew_rolls_a_symmetric_slider_od_side_down(tmp_path):
     yaml_case = load_case(slider=pico, overrides={"operating.skew_deg": 10.0})
     assert yaml_case.conditions.skew_rad == pytest.approx(math.radians(10.0))
     assert fly_case(yaml_case, **coarse).roll_rad > 2e-6
+
+
+# CML Air Quick4 on tfc3 (issue 12, run outside the repo, shear moment on): its 769 grid.
+CML_TFC3_769 = {"fh_nm": 7.045, "pitch_urad": 123.11, "roll_urad": -6.10}
+
+
+def test_tfc3_flies_at_cmls_attitude_on_the_accurate_family():
+    """tfc3 imported as is and flown on the accurate family (pressure + geometry
+    grading, tvd) at 385 x 385: FH within 1.5 % and pitch within 3 % of CML's 769-grid
+    result, roll negative (issue 12's must-show). Measured: 6.996 nm (-0.7 %), 121.2 urad
+    (-1.5 %), -5.1 urad; the 129 / 257 / 385 sequence 6.688 / 6.914 / 6.996 nm is
+    monotone with shrinking steps (observed order 0.84). Needs CML's pitch-torque sign
+    (a positive torque raises pitch): with the other sign pitch is ~10 urad low."""
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+    r = fly_case(load_cml(TFC3), grid=(385, 385))
+    assert r.converged, r.message
+    assert r.fh_m * 1e9 == pytest.approx(CML_TFC3_769["fh_nm"], rel=0.015)
+    assert r.pitch_rad * 1e6 == pytest.approx(CML_TFC3_769["pitch_urad"], rel=0.03)
+    assert r.roll_rad < 0

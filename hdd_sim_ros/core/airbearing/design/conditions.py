@@ -44,7 +44,9 @@ class OperatingConditions:
         (:mod:`..reynolds.disk_velocity`)
     preload_n : suspension preload pushing the slider toward the disk (N)
     load_offset_x_m, load_offset_y_m : load point relative to the slider centre (m)
-    pitch_torque_nm, roll_torque_nm : static pitch and roll torques of the suspension (N m)
+    pitch_torque_nm, roll_torque_nm : static pitch and roll torques of the suspension (N m),
+        CML's sign: > 0 tends to increase pitch (lift the leading edge) / roll
+        (:mod:`..steady.attitude`)
     air : ambient air
     slip : one of :data:`SLIP_MODELS`
     disk_pattern : None (smooth disk) or a :class:`.bpm.BitPattern` (bit-patterned media;

@@ -274,6 +274,46 @@ def make_grid(geometry, nx: int, ny: int, *, align_edges: bool = True,
     return Grid(x, y, L, W, int(sub_along), int(sub_across), int(sub_cell), faces)
 
 
+def _edge_features(coords, grad, edges, ratio, phi_min):
+    """((e, phi_e), ...): the edges e (and the ends of ``coords``) whose largest interval
+    value of ``grad`` within one interval reaches ``ratio`` times the maximum, with
+    phi_e = phi_min * max / eps_e (reference eq. 7.13-7.14 on the edges)."""
+    if grad.size == 0:
+        return ()
+    mid = 0.5 * (coords[1:] + coords[:-1])
+    gmax = float(grad.max())
+    if not gmax > 0:
+        return ()
+    h = np.diff(coords)
+    out = []
+    for e in np.unique(np.r_[coords[0], coords[-1], np.asarray(edges, float)]):
+        near = np.abs(mid - e) <= h + 1e-15
+        if not near.any():
+            continue
+        eps = float(grad[near].max()) / gmax
+        if eps >= ratio:
+            out.append((float(e), float(min(1.0, phi_min / eps))))
+    return tuple(out)
+
+
+def _interval_gradients(grid: Grid, F):
+    """Largest |dF/dx| over y on each x interval, and |dF/dy| over x on each y interval."""
+    gx = np.max(np.abs(np.diff(F, axis=1)) / np.diff(grid.x_m)[None, :], axis=0)
+    if grid.one_d:
+        return gx, np.zeros(0)
+    return gx, np.max(np.abs(np.diff(F, axis=0)) / np.diff(grid.y_m)[:, None], axis=1)
+
+
+def _features(geometry, grid: Grid, F, ratio, phi_min):
+    gx, gy = _interval_gradients(grid, F)
+    ex = geometry.edges_x_m() if hasattr(geometry, "edges_x_m") else ()
+    fx = _edge_features(grid.x_m, gx, ex, ratio, phi_min)
+    if grid.one_d:
+        return fx, ()
+    ey = geometry.edges_y_m() if hasattr(geometry, "edges_y_m") else ()
+    return fx, _edge_features(grid.y_m, gy, ey, ratio, phi_min)
+
+
 def pressure_features(geometry, grid: Grid, P, *, ratio: float = 0.1, phi_min: float = 0.05):
     """Grading targets from a (coarse) pressure field: the rail edges carrying steep pressure.
 
@@ -285,34 +325,34 @@ def pressure_features(geometry, grid: Grid, P, *, ratio: float = 0.1, phi_min: f
 
     P : (ny*nx,) p/p_a on ``grid``. Returns (features_x, features_y) for :func:`make_grid`.
     """
-    P2 = np.asarray(P, float).reshape(grid.ny, grid.nx)
+    return _features(geometry, grid, np.asarray(P, float).reshape(grid.ny, grid.nx), ratio, phi_min)
 
-    def pick(coords, grad, edges):
-        if grad.size == 0:
-            return ()
-        mid = 0.5 * (coords[1:] + coords[:-1])
-        gmax = float(grad.max())
-        if not gmax > 0:
-            return ()
-        h = np.diff(coords)
-        out = []
-        for e in np.unique(np.r_[coords[0], coords[-1], np.asarray(edges, float)]):
-            near = np.abs(mid - e) <= h + 1e-15
-            if not near.any():
-                continue
-            eps = float(grad[near].max()) / gmax
-            if eps >= ratio:
-                out.append((float(e), float(min(1.0, phi_min / eps))))
-        return tuple(out)
 
-    gx = np.max(np.abs(np.diff(P2, axis=1)) / np.diff(grid.x_m)[None, :], axis=0)
-    ex = geometry.edges_x_m() if hasattr(geometry, "edges_x_m") else ()
-    fx = pick(grid.x_m, gx, ex)
-    if grid.one_d:
-        return fx, ()
-    gy = np.max(np.abs(np.diff(P2, axis=0)) / np.diff(grid.y_m)[:, None], axis=1)
-    ey = geometry.edges_y_m() if hasattr(geometry, "edges_y_m") else ()
-    return fx, pick(grid.y_m, gy, ey)
+def geometry_features(geometry, grid: Grid, gap_m, *, ratio: float = 0.1, phi_min: float = 0.05):
+    """Grading targets from the gap: the rail edges where the gap changes steeply.
+
+    Geometry criterion of reference eq. 7.12-7.14 (the one the reference found necessary
+    where the pressure criterion misses large recess transitions, its C_slider, 7.3), on
+    the relative gap: eps = |d ln h/dx| (and /dy) on each interval, so a wall ramp from a
+    1.6 um cavity onto a 0.1 um rail counts as much as a step at the trailing pad, whatever
+    its pressure (tfc3's sub-ambient rail noses, whose pressure the trailing pad inherits,
+    issue 12). Same selection and phi_e as :func:`pressure_features`.
+
+    gap_m : (ny, nx) gap at the nodes of ``grid`` (m, > 0).
+    """
+    h = np.asarray(gap_m, float).reshape(grid.ny, grid.nx)
+    if not np.all(h > 0):
+        raise ValueError("geometry_features: the gap must be > 0 at every node")
+    return _features(geometry, grid, np.log(h), ratio, phi_min)
+
+
+def merge_features(*families):
+    """Union of feature tuples, the finest phi where a position repeats."""
+    out: dict = {}
+    for fam in families:
+        for e, phi in fam:
+            out[e] = min(phi, out.get(e, 1.0))
+    return tuple(sorted(out.items()))
 
 
 def _sub_points(lo, hi, m):
@@ -452,4 +492,4 @@ def _build_quadratures(geometry, grid: Grid):
 
 
 __all__ = ["Grid", "GapSampling", "make_grid", "sample_gap", "graded_coords",
-           "pressure_features", "BASE_INTERVALS", "FACE_METHODS"]
+           "pressure_features", "geometry_features", "merge_features", "BASE_INTERVALS", "FACE_METHODS"]

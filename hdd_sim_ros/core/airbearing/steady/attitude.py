@@ -4,15 +4,19 @@ Unknowns theta = (fh, pitch, roll) (m, rad, rad), gap as in :mod:`.grid`. Balanc
 the load point (x_lp, y_lp) = (L/2 + load_offset_x_m, W/2 + load_offset_y_m)::
 
     F      = sum (p - p_a) dA + sum p_int(h) dA                      = preload_n
-    M_pitch = sum (p - p_a + p_int) (x_lp - x) dA  [- t F_shear_x]   = pitch_torque_nm
-    M_roll  = sum (p - p_a + p_int) (y_lp - y) dA  [- t F_shear_y]   = roll_torque_nm
+    M_pitch = sum (p - p_a + p_int) (x_lp - x) dA  [- t F_shear_x]   = -pitch_torque_nm
+    M_roll  = sum (p - p_a + p_int) (y_lp - y) dA  [- t F_shear_y]   = -roll_torque_nm
 
 Sign conventions (stated because CML's are not in the format note):
 * F > 0 pushes the slider away from the disk; the preload pushes it toward the disk.
 * M_pitch > 0 tends to *increase* pitch (lift the leading edge); M_roll > 0 tends to
-  increase roll (lift the y = 0 side). The suspension torques are counted like the
-  preload: a positive ``pitch_torque_nm`` pushes the leading edge toward the disk, so the
-  bearing must supply M_pitch = pitch_torque_nm (likewise roll).
+  increase roll (lift the y = 0 side). The suspension torques are CML's (issue 12): a
+  positive ``pitch_torque_nm`` tends to increase pitch (lift the leading edge), so the
+  bearing must supply M_pitch = -pitch_torque_nm (likewise roll). Evidence for CML's sign:
+  tfc3's run.dat comment lowers the torque 0.6 -> 0.32 uN m together with a smaller
+  leading pad "to reduce pitch angle", and with this sign tfc3 flies at CML's pitch
+  (119 against 109 urad at 129 x 129 with the other sign; CML 117-123 urad). The roll
+  torque's sign follows by analogy (tfc3's is 0).
 * ``shear_moment`` (``conditions.shear_moment`` unless the argument overrides it) adds the
   ABS shear force (Couette mu U/(h + 2 lambda) for slip
   models, mu U/h for continuum, plus the Poiseuille part -h/2 grad p) acting at the ABS, a
@@ -65,7 +69,8 @@ import numpy as np
 from hdd_sim_ros.core.airbearing.bpm.homogenization import effective_gap
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
 from hdd_sim_ros.core.airbearing.reynolds.flow_factor import SQRT_PI  # noqa: F401  (documented dependency)
-from hdd_sim_ros.core.airbearing.reynolds.grid import Grid, make_grid, pressure_features, sample_gap
+from hdd_sim_ros.core.airbearing.reynolds.grid import (Grid, geometry_features, make_grid, merge_features,
+                                                      pressure_features, sample_gap)
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance, LevelProblem, LevelResult
 from hdd_sim_ros.core.airbearing.steady.coupled_newton import fly_coupled, min_gap, sensitivities
 from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup, face_coefficients, solve_reynolds
@@ -236,17 +241,24 @@ def fly_level(problem: LevelProblem, theta, P, final=True) -> LevelResult:
 SEQUENCE_MIN_NODES = 40
 """Grid sequencing halves the interval counts while both node counts exceed this."""
 
-ADAPT_DEFAULTS = {"adapt_grid": (33, 33), "adapt_ratio": 0.1, "adapt_phi_min": 0.05}
+ADAPT_DEFAULTS = {"adapt_grid": (33, 33), "adapt_ratio": 0.1, "adapt_phi_min": 0.05,
+                  "adapt_geometry_phi_min": 0.2}
 """Options of ``grid_options={"adapt": "pressure", ...}`` (:func:`solve_attitude`)."""
+ADAPT_CRITERIA = ("pressure", "geometry", "pressure+geometry")
+"""``grid_options["adapt"]``: which criterion of reference eq. 7.12 picks the grading
+targets (:func:`.grid.pressure_features`, :func:`.grid.geometry_features`; both: the finer
+spacing of the two at every edge)."""
 
 
 def _adapt(geometry, conditions, grid_options, initial, forces, shear_moment, tol, velocity,
            max_iter, scheme):
-    """Grading targets from a coarse flight (pressure criterion, reference eq. 7.12-7.14).
+    """Grading targets from a coarse flight (reference eq. 7.12-7.14).
 
     Flies on the uniform ``adapt_grid`` (default 33 x 33), picks the rail edges whose
-    pressure gradient reaches ``adapt_ratio`` of the largest (:func:`.grid.pressure_features`,
-    finest spacing ``adapt_phi_min`` times the base spacing at the steepest) and returns
+    pressure gradient (``adapt="pressure"``), relative gap gradient (``"geometry"``) or
+    either (``"pressure+geometry"``) reaches ``adapt_ratio`` of the largest
+    (:func:`.grid.pressure_features`, :func:`.grid.geometry_features`; finest spacing
+    ``adapt_phi_min`` times the base spacing at the steepest) and returns
     the grid options with those ``features_x``/``features_y`` -- one fixed mapping whatever
     the final grid size (a graded family, :func:`.grid.graded_coords`) --, the coarse
     attitude as the initial one and (grid, P) of the coarse flight (None if it failed) to
@@ -254,16 +266,23 @@ def _adapt(geometry, conditions, grid_options, initial, forces, shear_moment, to
     """
     opts = dict(grid_options)
     mode = opts.pop("adapt")
-    if mode not in ("pressure",):
-        raise ValueError(f"grid_options.adapt: {mode!r} unknown; valid: pressure")
+    if mode not in ADAPT_CRITERIA:
+        raise ValueError(f"grid_options.adapt: {mode!r} unknown; valid: {', '.join(ADAPT_CRITERIA)}")
     cfg = {k: opts.pop(k, v) for k, v in ADAPT_DEFAULTS.items()}
     base = {k: v for k, v in opts.items() if k in ("align_edges", "faces")}
     r0 = solve_attitude(geometry, conditions, grid=tuple(cfg["adapt_grid"]), initial=initial,
                         forces=forces, shear_moment=shear_moment, tol=tol, velocity=velocity,
                         max_iter=max_iter, grid_options=base, scheme="power_law")
     g0 = make_grid(geometry, *r0.grid, **base)
-    fx, fy = pressure_features(geometry, g0, r0.pressure_pa.ravel() / conditions.air.ambient_pa,
-                               ratio=float(cfg["adapt_ratio"]), phi_min=float(cfg["adapt_phi_min"]))
+    crit = dict(ratio=float(cfg["adapt_ratio"]), phi_min=float(cfg["adapt_phi_min"]))
+    found = []
+    if "pressure" in mode:
+        found.append(pressure_features(geometry, g0, r0.pressure_pa.ravel() / conditions.air.ambient_pa, **crit))
+    if "geometry" in mode:
+        found.append(geometry_features(geometry, g0, r0.gap_m, ratio=crit["ratio"],
+                                       phi_min=float(cfg["adapt_geometry_phi_min"])))
+    fx = merge_features(*(f[0] for f in found))
+    fy = merge_features(*(f[1] for f in found))
     opts.setdefault("features_x", fx)
     opts.setdefault("features_y", fy)
     start = None

@@ -110,8 +110,9 @@ class LevelProblem:
         one_d = g.one_d
         Fs = conditions.preload_n if conditions.preload_n > 0 else \
             1e-3 * setup.ambient_pa * g.length_m * g.width_m
-        target = np.array([conditions.preload_n, conditions.pitch_torque_nm,
-                           0.0 if one_d else conditions.roll_torque_nm])
+        # CML's torque sign: a positive torque raises pitch (roll), the bearing balances it
+        target = np.array([conditions.preload_n, -conditions.pitch_torque_nm,
+                           0.0 if one_d else -conditions.roll_torque_nm])
         scale = np.array([Fs, Fs * g.length_m, Fs * g.length_m])
         return cls(setup, balance, target, scale, 2 if one_d else 3, tol, max_iter)
 

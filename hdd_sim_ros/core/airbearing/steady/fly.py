@@ -14,6 +14,12 @@ from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
 
 DEFAULT_SOLVER = SOLVER_PRESETS[DEFAULT_PRESET]
 """Solver settings of a case that names none."""
+ADAPTIVE_CRITERION = "pressure+geometry"
+"""``solver.grid: adaptive`` grades toward the edges with steep pressure (phi down to 0.05)
+and toward those with a steep relative gap (phi down to 0.2): the pressure criterion
+alone leaves tfc3's sub-ambient rail-3 wall ramp, whose pressure its trailing pad
+inherits, on the coarse base spacing, and FH then rises with the grid without converging
+(issue 12; the reference found the same on its C_slider, 7.3)."""
 
 
 def solver_settings(case) -> dict:
@@ -46,8 +52,8 @@ def fly_case(case, **options):
         kwargs["tol"] = float(s["equilibrium_tolerance"])
     if "scheme" in s:
         kwargs["scheme"] = s["scheme"]
-    if s.get("grid") == "adaptive":  # nested grids graded by the pressure criterion (grid.py)
-        kwargs["grid_options"] = {"adapt": "pressure"}
+    if s.get("grid") == "adaptive":  # nested grids graded by both criteria (grid.py, issue 12)
+        kwargs["grid_options"] = {"adapt": ADAPTIVE_CRITERION}
     kwargs.update(options)
     return solve_attitude(case.geometry, case.conditions, **kwargs)
 
