@@ -10,6 +10,9 @@ Designs: the shipped femto (``config/sliders/femto_multidepth.yaml``, loaded wit
 Grid families (``--family``): each is one fixed mapping refined uniformly in the mapped
 coordinate, so the FH sequence is a Richardson sequence:
 
+* ``accurate``: ``grid_options={"adapt": "pressure+geometry"}``, the solver's default
+  (``solver.grid: adaptive``): graded toward the edges of steep pressure and of steep
+  relative gap (issue 12: without the latter tfc3 does not converge);
 * ``adaptive`` (default): ``grid_options={"adapt": "pressure"}`` of
   :func:`.attitude.solve_attitude`: a 33 x 33 flight picks the rail edges with steep
   pressure (reference eq. 7.12-7.14), the grid is graded geometrically toward them
@@ -46,6 +49,7 @@ TFC3 = ROOT / "config" / "cml_cases" / "tfc3"
 
 
 FAMILIES = {
+    "accurate": {"adapt": "pressure+geometry"},
     "adaptive": {"adapt": "pressure"},
     "uniform": {"features_x": ((0.0, 1.0),), "features_y": ((0.0, 1.0),)},
     "snapped": {},

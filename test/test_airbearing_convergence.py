@@ -109,3 +109,27 @@ def test_tvd_jacobian_and_attitude_derivatives_match_differences(wide_y, monkeyp
         Rp = R.residual_and_jacobian(st, R.face_coefficients(st, *tp), P, jacobian=False)[0]
         Rm = R.residual_and_jacobian(st, R.face_coefficients(st, *tm), P, jacobian=False)[0]
         assert np.abs((Rp - Rm) / (2 * h) - B[:, k]).max() < 1e-6 * np.abs(B[:, k]).max()
+
+
+def test_geometry_criterion_picks_the_edges_of_a_steep_relative_gap():
+    """Reference eq. 7.12-7.14, geometry criterion on ln h (grid.geometry_features): a
+    box rail whose gap is 0.11 um in a 0.21 um surround: |d ln h| is ln(0.21/0.11) per
+    interval at the box's four edges and 0 elsewhere, so exactly the box edges (and no
+    slider end) are features, each at phi_min (they are equally steep)."""
+    from hdd_sim_ros.core.airbearing.design.geometry import Rail, SliderGeometry
+    from hdd_sim_ros.core.airbearing.reynolds.grid import geometry_features
+    mm, um = 1e-3, 1e-6
+    box = ((0.25 * mm, 0.25 * mm), (0.75 * mm, 0.25 * mm), (0.75 * mm, 0.55 * mm), (0.25 * mm, 0.55 * mm))
+    geo = SliderGeometry(1 * mm, 0.8 * mm, 0.3 * mm, rails=(Rail("box", box, depth_m=1.9 * um),),
+                         base_recess_m=2 * um)
+    g = make_grid(geo, 41, 33)
+    h = 10e-9 + geo.recess_m(g.x_m[None, :], g.y_m[:, None]) - 1.9 * um + 0.1 * um
+    fx, fy = geometry_features(geo, g, h, ratio=0.1, phi_min=0.05)
+    assert [e for e, _ in fx] == pytest.approx([0.25 * mm, 0.75 * mm])
+    assert [e for e, _ in fy] == pytest.approx([0.25 * mm, 0.55 * mm])
+    assert all(phi == pytest.approx(0.05) for _, phi in fx + fy)
+
+
+def test_unknown_adapt_criterion_is_named():
+    with pytest.raises(ValueError, match="grid_options.adapt.*pressure, geometry, pressure\\+geometry"):
+        solve_attitude(GEO, COND, grid=(33, 33), grid_options={"adapt": "curvature"})
