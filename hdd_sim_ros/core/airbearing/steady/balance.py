@@ -18,10 +18,16 @@ class ForceBalance:
     """Loads (F, M_pitch, M_roll) of a pressure field at an attitude, on one setup: the
     film pressure (and the interface forces, and with ``shear_moment`` the ABS shear force
     times the slider thickness) integrated about the load point (slider centre plus the
-    load offsets). ``wP`` (3, n) maps P - 1 to the pressure's part."""
+    load offsets). ``wP`` (3, n) maps P - 1 to the pressure's part.
+
+    ``shear_moment`` None takes ``conditions.shear_moment`` (the loaded case's choice:
+    ``operating.shear_moment`` of a design file, on for a CML import); True/False overrides it.
+    """
 
     def __init__(self, setup, conditions, geometry, forces, shear_moment, velocity):
         g = setup.sampling.grid
+        if shear_moment is None:
+            shear_moment = bool(getattr(conditions, "shear_moment", False))
         self.setup, self.c, self.forces, self.shear = setup, conditions, forces, shear_moment
         self.g = g
         self.area = g.cv_area_m2()
@@ -104,8 +110,9 @@ class LevelProblem:
         one_d = g.one_d
         Fs = conditions.preload_n if conditions.preload_n > 0 else \
             1e-3 * setup.ambient_pa * g.length_m * g.width_m
-        target = np.array([conditions.preload_n, conditions.pitch_torque_nm,
-                           0.0 if one_d else conditions.roll_torque_nm])
+        # CML's torque sign: a positive torque raises pitch (roll), the bearing balances it
+        target = np.array([conditions.preload_n, -conditions.pitch_torque_nm,
+                           0.0 if one_d else -conditions.roll_torque_nm])
         scale = np.array([Fs, Fs * g.length_m, Fs * g.length_m])
         return cls(setup, balance, target, scale, 2 if one_d else 3, tol, max_iter)
 
