@@ -37,7 +37,7 @@ import time
 from pathlib import Path
 
 from hdd_sim_ros import scenario as scn
-from hdd_sim_ros.participants import PARTICIPANTS, output_types
+from hdd_sim_ros.participants import PARTICIPANTS, check_graph, output_types
 from hdd_sim_ros.lockstep.clock import EXIT_BAG_INCOMPLETE, ClockResult, LockstepClock, clock_config
 
 RECORDER = "bag_recorder"
@@ -145,6 +145,7 @@ def check(scenario):
         raise scn.ScenarioError(f"lockstep_clock.participants: unknown node {unknown[0]!r}; "
                                 f"valid: {', '.join(PARTICIPANTS)}")
     components = {name: PARTICIPANTS[name](scn.section(scenario, name)) for name in cfg.participants}
+    check_graph(components)
     from hdd_sim_ros.recorder import SCHEMA, parse_drop
     parse_drop(SCHEMA.parse(scn.section(scenario, RECORDER))["drop_for_test"])
     return dataclasses.replace(cfg, recorder=RECORDER), components

@@ -178,3 +178,55 @@ def test_processes_and_single_layouts_record_identical_coupled_histories(tmp_pat
     for name in ("min", "x", "y"):
         np.testing.assert_array_equal(a.clearance[name][1], b.clearance[name][1])
     assert out["single"]["interface"] == out["processes"]["interface"]
+
+
+@pytest.mark.parametrize("settings, named", [
+    (["lockstep_clock.participants=[shock_generator, structural_integrator]"], "structural_integrator.air_bearing"),
+    (["structural_integrator.air_bearing=none"], "air_bearing_solver.mode"),
+    (["structural_integrator.coupling_tolerance_nm=0"], "structural_integrator.coupling_tolerance_nm"),
+    (["structural_integrator.air_bearing=two_way"], "structural_integrator.air_bearing"),
+    (["air_bearing_solver.mode=quasi"], "air_bearing_solver.mode"),
+    (["air_bearing_solver.grid=1"], "air_bearing_solver.grid"),
+])
+def test_bad_coupling_settings_are_named_before_anything_runs(settings, named):
+    scenario = scn.apply_overrides(scn.load(LUMPED), settings)
+    with pytest.raises(scn.ScenarioError, match=named.replace(".", r"\.")):
+        launcher.check(scenario)
+
+
+def test_negative_long_pulse_failure_is_a_crush_and_ends_the_run(tmp_path):
+    """Reference 3.3.2.2 (Fig. 3.15): under a strong negative 2 ms shock the film is compressed
+    and stiff, its net force stays positive, and the slider is pushed onto the disk by the
+    inertia load: a crush. The run ends there (stop_on_failure), ok, with the failure on
+    air_bearing/failure and the last recorded clearance at or below 0."""
+    scenario = _lumped(**{"shock_generator.amplitude_g": -4000.0, "shock_generator.pulse_width_ms": 2.0,
+                          "lockstep_clock.duration_ms": 2.0})
+    bag = tmp_path / "crush"
+    result = launcher.run_single(scenario, bag, "/t")
+    assert result.ok and "stopped by air_bearing_solver" in result.reason, result.reason
+    assert result.sim_time_s < 2.0e-3
+    from hdd_sim_ros.interface_analysis import interface_summary
+    summary = interface_summary(bag)
+    assert summary["failure"]["mechanism"] == "crush"
+    assert summary["net_force_n"]["min"] > 0
+    from hdd_sim_ros.bag.reader import read_messages
+    failures = [m for topic, _, _, m in read_messages(bag) if topic.endswith("air_bearing/failure")]
+    assert len(failures) == 1 and "crush" in failures[0].message
+
+
+def test_positive_short_pulse_failure_is_a_head_slap(tmp_path):
+    """Reference 3.3.2.1 (Fig. 3.12): under a strong positive 0.5 ms shock the head stack pulls
+    the slider away, the film expands and its net force goes negative (the film holds the
+    slider by suction), the slider lifts off and is thrown back onto the disk: a head-slap,
+    net force below zero before contact."""
+    scenario = _lumped(**{"shock_generator.amplitude_g": 1500.0, "shock_generator.pulse_width_ms": 0.5,
+                          "lockstep_clock.duration_ms": 2.5})
+    bag = tmp_path / "slap"
+    result = launcher.run_single(scenario, bag, "/t")
+    assert result.ok and "stopped by air_bearing_solver" in result.reason, result.reason
+    from hdd_sim_ros.interface_analysis import interface_summary
+    summary = interface_summary(bag)
+    failure = summary["failure"]
+    assert failure["mechanism"] == "head-slap"
+    assert failure["negative_force_time_ms"] < failure["time_ms"]
+    assert summary["net_force_n"]["min"] < 0

@@ -80,7 +80,10 @@ def test_floored_line_integral_matches_quadrature(ha, hb, n):
 
 @pytest.fixture(scope="module")
 def femto17():
-    case = load_case(ROOT / "config/sliders/femto_multidepth.yaml")
+    """The femto on 17 x 17 with the pressure-only balance (the ABS shear moment, on by default
+    in design files, is a separate load term; these tests are about the film's pressure and
+    contact)."""
+    case = load_case(ROOT / "config/sliders/femto_multidepth.yaml", overrides={"operating.shear_moment": False})
     steady = fly_case(case, grid=(17, 17), scheme="tvd", grid_options={})
     assert steady.converged
     return case, steady

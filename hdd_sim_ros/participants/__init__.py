@@ -18,6 +18,25 @@ PARTICIPANTS = {cls.name: cls for cls in (ShockParticipant, StructuralParticipan
 """Participant name -> participant class (one registry for launcher and nodes)."""
 
 
+def check_graph(participants):
+    """Rules between participants of one scenario (``{name: participant}``); ScenarioError names
+    the field. The coupled film needs both ends: a structure that sends its gap
+    (``structural_integrator.air_bearing: coupled`` or ``one_way``) and an air-bearing solver that
+    answers (``mode: transient`` or ``linear``)."""
+    from hdd_sim_ros.scenario import ScenarioError
+    structure = participants.get("structural_integrator")
+    film = participants.get("air_bearing_solver")
+    sends = structure is not None and structure.cfg["air_bearing"] != "none"
+    answers = film is not None and film.coupled
+    if sends and not answers:
+        raise ScenarioError(f"structural_integrator.air_bearing: {structure.cfg['air_bearing']} needs the "
+                            "air_bearing_solver in lockstep_clock.participants with mode transient or linear"
+                            + ("" if film is None else f" (its mode is {film.mode})"))
+    if answers and not sends:
+        raise ScenarioError(f"air_bearing_solver.mode: {film.mode} needs structural_integrator in "
+                            "lockstep_clock.participants with air_bearing: coupled (or one_way)")
+
+
 def output_types(participant):
     """(topic, message type) of a participant's outputs: its ``topics()`` if it declares them
     (outputs that exist only once something is solved), else those of ``outputs(0)``."""
@@ -26,5 +45,5 @@ def output_types(participant):
     return [(topic, type(msg)) for topic, msg in participant.outputs(0)]
 
 
-__all__ = ["AirBearingParticipant", "PARTICIPANTS", "RampParticipant", "ShockParticipant", "StructuralParticipant",
+__all__ = ["AirBearingParticipant", "PARTICIPANTS", "check_graph", "RampParticipant", "ShockParticipant", "StructuralParticipant",
            "output_types"]

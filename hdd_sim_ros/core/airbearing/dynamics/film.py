@@ -110,7 +110,8 @@ class TransientFilm:
     grid : (nx, ny) or a :class:`..reynolds.grid.Grid`; the steady result's grid by default
     scheme : Reynolds face flux
     forces : interface forces (the steady flight's), or None
-    shear_moment : the ABS shear force times the slider thickness in the moments
+    shear_moment : the ABS shear force times the slider thickness in the moments; None: the
+        conditions' ``shear_moment`` (the design's choice, as the steady flight)
     exact_jacobian : refactor the pressure Jacobian for every trial's dQ/dtheta (exact
         Newton) instead of reusing the kept LU (quasi-Newton, cheaper)
     gap_floor_m : the floor of the gap the Reynolds steps see (m; None: no floor, a trial at
@@ -121,7 +122,7 @@ class TransientFilm:
     """
 
     def __init__(self, geometry, conditions, steady: AttitudeResult, grid=None, scheme: str = "tvd",
-                 forces=None, shear_moment: bool = False, velocity=None, exact_jacobian: bool = False,
+                 forces=None, shear_moment: bool | None = None, velocity=None, exact_jacobian: bool = False,
                  gap_floor_m: float | None = GAP_FLOOR_M, contact=None):
         if grid is None:
             grid = steady.grid
@@ -148,7 +149,7 @@ class TransientFilm:
             self.contact = PenaltyContact(floor_m=CONTACT_FLOOR_M if gap_floor_m is None else gap_floor_m)
         self.contact_floor_m = float(getattr(forces, "asperity_sigma_m", 0.0)) * GW_REACH_SIGMA if self.gw \
             else float(self.contact.floor_m)
-        self._shear = bool(shear_moment and self.balance.thickness > 0)
+        self._shear = bool(self.balance.shear and self.balance.thickness > 0)
         self.exact_jacobian = bool(exact_jacobian)
         self.ambient_pa = conditions.air.ambient_pa
         self.area = grid.cv_area_m2().ravel()

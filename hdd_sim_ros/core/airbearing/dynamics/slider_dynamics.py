@@ -148,7 +148,7 @@ class SliderDynamics:
                 raise ValueError(f"steady: need an AttitudeResult or (fh_m > 0, pitch_rad, roll_rad), got {steady!r}")
             P0 = None   # the steady pressure at that attitude (no force balance)
         self.setup = build_setup(geometry, conditions, grid, float(theta_s[0]), velocity=velocity, scheme=scheme)
-        self.balance = ForceBalance(self.setup, conditions, geometry, forces, False, velocity)
+        self.balance = ForceBalance(self.setup, conditions, geometry, forces, None, velocity)
         self.reynolds = TransientReynolds(self.setup, conditions.omega_rad_s, theta_s, P0)
         L, W = grid.length_m, grid.width_m
         xlp, ylp = self.balance.xlp, self.balance.ylp
