@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Set up the project's environment if needed, then run the default scenario or the tests.
 
-    python3.11 bootstrap.py demo     # default op-shock scenario, every node its own process
+    python3.11 bootstrap.py demo     # coupled op-shock (config/scenarios/opshock_femto.yaml), every node its own process
     python3.11 bootstrap.py test     # the test suite
     python3.11 bootstrap.py env      # only set up .venv
 
@@ -63,7 +63,7 @@ def main(argv):
     if verb == "env":
         return 0
     if verb == "demo":
-        cmd = [str(PY), "-m", "hdd_sim_ros.cli.main", "run", str(ROOT / "config/scenarios/default_shock.yaml"),
+        cmd = [str(PY), "-m", "hdd_sim_ros.cli.main", "run", str(ROOT / "config/scenarios/opshock_femto.yaml"),
                "--layout", "processes", "--plots"] + argv[1:]
     elif verb == "test":
         cmd = [str(PY), "-m", "pytest", "-q", str(ROOT / "test")] + argv[1:]

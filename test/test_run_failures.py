@@ -19,9 +19,9 @@ NODES = ("bag_recorder", "shock_generator", "structural_integrator", "ramp_conta
 STOP_WITHIN_S = 10.0
 
 
-def start_run(bag, namespace, extra=()):
+def start_run(bag, namespace, extra=(), scenario=SCENARIO):
     """``hdd-sim run`` of the default scenario that would take hours (the faults end it), JSON out."""
-    args = [sys.executable, "-m", "hdd_sim_ros.cli.main", "run", SCENARIO, "--layout", "processes", "--bag", bag,
+    args = [sys.executable, "-m", "hdd_sim_ros.cli.main", "run", scenario, "--layout", "processes", "--bag", bag,
             "--namespace", namespace, "--json", "--set", "lockstep_clock.duration_ms=1000", "--set",
             "lockstep_clock.step_timeout_s=2.0", "--set", "bag_recorder.split_max_wall_s=0.5", *extra]
     return subprocess.Popen(args, cwd=ROOT, env=cli_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -147,3 +147,35 @@ def test_participant_exception_text_reaches_the_user(tmp_path, layout):
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     assert "air_bearing_solver: RuntimeError: flying attitude not converged" in result["reason"], result["reason"]
     assert "FAILED" in proc.stderr and "flying attitude not converged" in proc.stderr
+
+
+COUPLED = ROOT / "config" / "scenarios" / "opshock_lumped_femto.yaml"
+
+
+@pytest.mark.slow
+def test_killed_air_bearing_solver_stops_the_coupled_run_naming_it(tmp_path):
+    """Issue 9: the film's node of a coupled op-shock killed mid-run: the run stops within 10 s
+    naming it, with the real step count, and the bag is readable up to it."""
+    namespace = f"/fail_film_{os.getpid()}"
+    bag = tmp_path / "run" / "bag"
+    run = start_run(tmp_path / "run", namespace, ["--set", "air_bearing_solver.grid=17",
+                                                   "--set", "shock_generator.amplitude_g=100"], scenario=COUPLED)
+    pids = {}
+    try:
+        pids = {node: pid_of(node, namespace) for node in NODES + ("air_bearing_solver",)}
+        wait_for_steps(bag)
+        os.kill(pids["air_bearing_solver"], signal.SIGKILL)
+        t_fault = time.monotonic()
+        result, err = finish(run)
+        stopped_after = time.monotonic() - t_fault
+    finally:
+        for pid in pids.values():
+            if left_behind({"x": pid}, namespace):
+                os.kill(pid, signal.SIGKILL)
+    assert run.returncode not in (0, 1), err[-3000:]
+    assert "air_bearing_solver" in result["reason"], result["reason"]
+    assert stopped_after < STOP_WITHIN_S, f"run took {stopped_after:.1f} s to stop"
+    assert left_behind(pids, namespace) == []
+    assert result["steps"] > 0
+    summary = summarize(bag)
+    assert summary["steps"] >= result["steps"] - 2
