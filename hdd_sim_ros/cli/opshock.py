@@ -46,14 +46,8 @@ def add_arguments(parser):
     parser.add_argument("--dt-us", type=positive_float, default=1.0, help="time step in us (default 1)")
     parser.add_argument("--settle", type=non_negative_float, default=0.5,
                         help="simulated time after the pulse, in pulse widths (default 0.5)")
-    parser.add_argument("--layout", choices=("single", "processes"), default="single")
-    parser.add_argument("--bag", help="bag folder to create (default bags/opshock_<time>)")
-    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
-                        help="any other scenario value, e.g. air_bearing_solver.glide_height_nm=2")
-    parser.add_argument("--namespace", default=None, help="ROS namespace of the run (default /hdd_<pid>)")
-    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    parser.add_argument("--plots", nargs="?", const="", default=None, metavar="DIR",
-                        help="write PNG plots (default: into the bag folder)")
+    run.add_run_options(parser, layout="single",
+                        set_help="any other scenario value, e.g. air_bearing_solver.glide_height_nm=2")
 
 
 def scenario_settings(args) -> list:

@@ -33,10 +33,15 @@ from hdd_sim_ros import scenario as scn
 
 def add_arguments(parser):
     parser.add_argument("scenario", help="scenario YAML (ROS parameters file), e.g. config/scenarios/default_shock.yaml")
-    parser.add_argument("--layout", choices=("processes", "single"), default="processes")
+    add_run_options(parser)
+
+
+def add_run_options(parser, layout="processes", set_help="override a scenario value, e.g. "
+                    "shock_generator.amplitude_g=300"):
+    """The options of a graph run (also those of ``hdd-sim opshock``, which builds its scenario)."""
+    parser.add_argument("--layout", choices=("processes", "single"), default=layout)
     parser.add_argument("--bag", help="bag folder to create (default bags/<scenario>_<timestamp>)")
-    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE",
-                        help="override a scenario value, e.g. shock_generator.amplitude_g=300")
+    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE", help=set_help)
     parser.add_argument("--namespace", default=None, help="ROS namespace of the run (default /hdd_<pid>)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plots", nargs="?", const="", default=None, metavar="DIR",

@@ -177,17 +177,24 @@ class FaceQuadrature:
         # coefficients of dH_a and dH_b (per unit h_ref * dH)
         a2, b2 = -i2 * ia / h_ref_m, -i2 * ib / h_ref_m
         a3, b3 = 0.5 * a2 * (sab + ia), 0.5 * b2 * (sab + ib)
+        dI3, dI2 = np.empty((3, n)), np.empty((3, n))
+        for k, (s3, s2) in enumerate(self._attitude_sums(a3, b3, a2, b2, length_m, width_m, n)):
+            dI3[k] = self._extrapolate(s3)
+            dI2[k] = self._extrapolate(s2)
+        return I3, I2, dI3, dI2
+
+    def _attitude_sums(self, a3, b3, a2, b2, length_m, width_m, n):
+        """Per attitude component (fh, pitch, roll): the face sums (s3, s2) of the derivatives of
+        the H^-3 and H^-2 integrals, from their coefficients of dH at the piece ends a and b
+        (dH = dfh + dpitch (L - x) - droll (y - W/2))."""
         wa = (None, length_m - self.xa, 0.5 * width_m - self.ya)
         wb = (None, length_m - self.xb, 0.5 * width_m - self.yb)
-        dI3, dI2 = np.empty((3, n)), np.empty((3, n))
         for k in range(3):
             if k == 0:
                 d3, d2 = a3 + b3, a2 + b2
             else:
                 d3, d2 = a3 * wa[k] + b3 * wb[k], a2 * wa[k] + b2 * wb[k]
-            dI3[k] = self._extrapolate(np.bincount(self.line, d3, n))
-            dI2[k] = self._extrapolate(np.bincount(self.line, d2, n))
-        return I3, I2, dI3, dI2
+            yield np.bincount(self.line, d3, n), np.bincount(self.line, d2, n)
 
     def _extrapolate(self, v):
         """End lines sit a hair inside their interval: extrapolate linearly to its end."""

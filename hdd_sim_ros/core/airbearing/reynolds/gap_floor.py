@@ -139,15 +139,8 @@ class FlooredQuadrature(FaceQuadrature):
         if not derivatives:
             return I3, I2
         a3, b3, a2, b2 = (v / h_ref_m for v in (a3, b3, a2, b2))
-        wa = (None, length_m - self.xa, 0.5 * width_m - self.ya)
-        wb = (None, length_m - self.xb, 0.5 * width_m - self.yb)
         dI3, dI2 = np.empty((3, n)), np.empty((3, n))
-        for k in range(3):
-            if k == 0:
-                d3, d2 = a3 + b3, a2 + b2
-            else:
-                d3, d2 = a3 * wa[k] + b3 * wb[k], a2 * wa[k] + b2 * wb[k]
-            s3, s2 = np.bincount(self.line, d3, n), np.bincount(self.line, d2, n)
+        for k, (s3, s2) in enumerate(self._attitude_sums(a3, b3, a2, b2, length_m, width_m, n)):
             dI3[k] = np.where(c3, 1e-12 * s3, self._extrapolate(s3))
             dI2[k] = np.where(c2, 1e-12 * s2, self._extrapolate(s2))
         return I3, I2, dI3, dI2
