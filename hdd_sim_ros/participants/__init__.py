@@ -4,9 +4,16 @@ Each participant wraps a core model (hdd_sim_ros.core) and declares its lockstep
 outputs; :class:`hdd_sim_ros.lockstep.participant.ParticipantRuntime` runs it over a bus.
 
 1. ``shock_generator`` (shock_source.py): a(t) of the drive's base.
-2. ``structural_integrator`` (structural.py): Newmark-beta on M, C, K with F = -M r a.
+2. ``structural_integrator`` (structural.py): Newmark-beta on M, C, K with F = -M r a; with
+   ``air_bearing: coupled`` the structure side of the two-way film coupling (an interface
+   Newton on the slider-disk gap, core/coupled/interface.py); drive models through
+   drive_outputs.py.
 3. ``ramp_contact_monitor`` (ramp_monitor.py): disk-ramp contact, top and bottom.
-4. ``air_bearing_solver`` (air_bearing.py): the slider's flying attitude (Reynolds equation).
+4. ``air_bearing_solver`` (air_bearing.py): the slider's film: the steady flight, or in
+   ``mode: transient`` the squeeze-film Reynolds equation answering the structure's gap every
+   iteration (force, moments, their derivative, clearance), and the interface failure.
+
+:func:`check_graph` holds the rules between them (the coupled film needs both ends).
 """
 from hdd_sim_ros.participants.air_bearing import AirBearingParticipant
 from hdd_sim_ros.participants.ramp_monitor import RampParticipant

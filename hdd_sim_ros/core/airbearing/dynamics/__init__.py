@@ -5,6 +5,9 @@ Modules
 :mod:`.film`
     The transient film as a force element of a structural integrator (trial/commit), valid
     from contact (floored gap, contact law) to micrometre clearances.
+:mod:`.linear_film`
+    The film linearized at its steady flight, with the same interface (the plumbing check of
+    the coupling, and the drive's linear stand-in served over it).
 :mod:`.slider_dynamics`
     The 3-DOF rigid slider on the transient air bearing (eqs. 5.20-5.22): Newmark with a
     Newton iteration per step.
