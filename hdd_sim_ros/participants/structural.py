@@ -134,6 +134,7 @@ class StructuralParticipant:
             self.inputs["ramp_contact_monitor"] = True
         self._iface = self._film = self._film_trial = self._film_before = None
         self._film_dt_ns = self._step_dt_ns = None
+        self._compliances = {}   # (dt, contact state) -> the interface compliance G (core/coupled/interface.py)
         if self.one_way:
             self.fields = StructuralParticipant.fields + GAP_FIELDS
         if self.coupled:
@@ -259,6 +260,13 @@ class StructuralParticipant:
         compliance = self.solver.compliance(tick.dt_ns, [self.contact], t_s=ns_to_s(tick.t_ns))[0, 0]
         return Result((self._trial.u[self.contact], compliance, *extra), final=final)
 
+    def _compliance_key(self, dt_ns):
+        """What the structure's gap compliance G depends on: the step, and which of the dimple
+        and limiter contacts are active (the committed state's; a change within the step makes
+        the Newton a quasi-Newton for that step, still converging)."""
+        h = self._hga_state
+        return (dt_ns, None if h is None else (h.dimple_force_n > 0, h.limiter_force_n > 0))
+
     def _coupled_step(self, tick, film, F, f_imp):
         """One iteration of the interface Newton (core/coupled/interface.py): iteration 0
         predicts from the film of the last step, every later one corrects with the film's
@@ -268,11 +276,14 @@ class StructuralParticipant:
             return self.coupling.theta(state.u), (state, self._hga_trial)
 
         if tick.starts_attempt or self._iface is None:
-            self._iface = InterfaceStep(self.coupling, respond, self._film, self.tolerance)
+            key = self._compliance_key(tick.dt_ns)
+            self._iface = InterfaceStep(self.coupling, respond, self._film, self.tolerance,
+                                        compliance=self._compliances.get(key))
             drift = None
             if self._film is not None and self._film_before is not None:
                 drift = film_drift(self._film, self._film_before, tick.dt_ns / self._film_dt_ns)
             theta, final = self._iface.predict(drift), False
+            self._compliances[key] = self._iface.G
             self._step_dt_ns = tick.dt_ns
         else:
             if film is None:

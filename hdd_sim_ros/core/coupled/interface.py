@@ -118,15 +118,18 @@ class InterfaceStep:
     previous : the film's :class:`FilmSample` of the last committed step (None: the steady
         flight, whose loads are Q_static and whose derivative is not known)
     tolerance : (3,) convergence tolerance on (fh, pitch, roll) (m, rad, rad)
+    compliance : G of an earlier step with the same dt and contact state (it depends on
+        nothing else), or None to form it from the structure's response
     """
 
-    def __init__(self, coupling: GapCoupling, respond: Callable, previous: FilmSample | None, tolerance):
+    def __init__(self, coupling: GapCoupling, respond: Callable, previous: FilmSample | None, tolerance,
+                 compliance=None):
         self.coupling = coupling
         self.respond = respond
         self.active = list(coupling.active)
         self.tolerance = np.asarray(tolerance, float)
         self.previous = previous
-        self.G = None
+        self.G = None if compliance is None else np.asarray(compliance, float)
         self.theta = None      # the attitude last sent to the film
         self.result = None     # the structure's answer to the film's last load
         self.residual = np.inf
@@ -161,7 +164,8 @@ class InterfaceStep:
         if prev is not None and drift is not None:
             Q0 = Q0 + np.asarray(drift, float)
         s, self.result = self.respond(Q0)
-        self.G = self._compliance(Q0, s)
+        if self.G is None:
+            self.G = self._compliance(Q0, s)
         # the film linearized about the last attitude: Q(theta) ~ Q0 + J (theta - theta_prev)
         self.theta = s if prev is None else self._newton(prev.theta, s, prev.jacobian)
         return self.theta
