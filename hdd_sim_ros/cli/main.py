@@ -3,6 +3,7 @@ import argparse
 import sys
 
 from hdd_sim_ros.cli import analyze
+from hdd_sim_ros.cli import critical
 from hdd_sim_ros.cli import dynamics
 from hdd_sim_ros.cli import modes
 from hdd_sim_ros.cli import opshock
@@ -11,7 +12,7 @@ from hdd_sim_ros.cli import run
 from hdd_sim_ros.cli import steady
 
 VERBS = {"run": run, "analyze": analyze, "play": play, "steady": steady, "dynamics": dynamics, "opshock": opshock,
-         "modes": modes}
+         "modes": modes, "critical": critical}
 
 
 def main(argv=None):
