@@ -244,3 +244,37 @@ def test_bad_input_is_one_line_naming_it_exit_2_nothing_started(tmp_path, args, 
     assert len([line for line in lines if "error" in line or "hdd-sim critical:" in line]) == 1, proc.stderr
     assert not out.exists()   # nothing started: not even the output folder
     assert "dask cluster" not in proc.stderr
+
+
+def _studies():
+    sys.path.insert(0, str(ROOT / "examples"))
+    import critical_shock_studies
+    return critical_shock_studies
+
+
+@pytest.mark.parametrize("study, drive, labels", [
+    ("models", "I", ["I", "II", "III", "IV"]), ("tfc", "lumped", ["non-TFC", "TFC"]), ("tfc", "I", ["non-TFC", "TFC"]),
+    ("ramps", "lumped", ["no ramp", "rigid ramp", "deformable ramp"])])
+def test_example_studies_are_valid_sweeps_of_distinct_scenarios(study, drive, labels):
+    """Every variant of every shipped study passes the checks a probe's run would make, and
+    each is a different scenario (its own hash)."""
+    from hdd_sim_ros.cli import critical
+    studies = _studies()
+    variants = critical.resolve_variants(studies.parse_critical(studies.study_argv(study, drive)))
+    assert [v[0] for v in variants] == labels
+    assert len({v[2] for v in variants}) == len(labels)
+
+
+def test_study_trends_are_judged_from_the_points():
+    """The trend statements on a made-up result: I above IV by a constant 200 G, both rising,
+    negative above positive at 2 ms, close at 0.5 ms."""
+    studies = _studies()
+    points = []
+    for label, offset in (("I", 200.0), ("IV", 0.0)):
+        for sign, extra in (("positive", 0.0), ("negative", 100.0)):
+            for pulse, base in ((0.5, 500.0), (2.0, 1000.0)):
+                g = base + offset + (extra if pulse >= 2 else 0.0)
+                points.append({"label": label, "sign": sign, "pulse_ms": pulse, "status": "ok", "critical_g": g})
+    result = {"points": points, "tolerance_g": 25.0, "variants": ["I", "IV"]}
+    judged = studies.trends(result, "models")
+    assert judged and all(holds for _, holds in judged), judged
