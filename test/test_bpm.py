@@ -163,9 +163,115 @@ def test_pattern_yaml_is_checked_and_round_trips():
         {"height_nm": 2.0, "island_diameter_nm": 18.0, "pitch_nm": 25.0})
 
 
-def test_dynamics_over_a_pattern_is_refused_by_name():
+def test_a_pattern_taller_than_the_flying_height_is_refused_by_name():
+    """Issue 13, bad input: islands taller than the steady minimum gap (~10 nm here)."""
     from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics
-    case = load_case(FEMTO, overrides={"operating.disk_pattern": {"height_nm": 1.0, "island_diameter_nm": 18.0,
+    case = load_case(FEMTO, overrides={"operating.disk_pattern": {"height_nm": 20.0, "island_diameter_nm": 18.0,
                                                                   "pitch_nm": 25.0}})
-    with pytest.raises(ValueError, match="disk_pattern"):
+    with pytest.raises(ValueError, match=r"operating\.disk_pattern\.height_nm: 20 nm is taller than the flying height"):
         SliderDynamics(case.geometry, case.conditions, grid=(17, 17))
+
+
+@pytest.mark.parametrize("bad, text", [
+    ({"method": "exact"}, r"disk_pattern\.method: 'exact' unknown; valid: complete, taylor, averaging"),
+    ({"disk_motion": "spinning"}, r"disk_pattern\.disk_motion: 'spinning' unknown"),
+    ({"method": "taylor", "taylor_order": 9}, r"disk_pattern\.taylor_order: must be 0\.\.6"),
+    ({"taylor_order": 2}, r"disk_pattern\.taylor_order: only used with method: taylor"),
+], ids=["method", "disk_motion", "order", "order-without-taylor"])
+def test_bad_pattern_options_are_named(bad, text):
+    base = {"height_nm": 1.0, "island_diameter_nm": 18.0, "pitch_nm": 25.0}
+    with pytest.raises(ValueError, match=text):
+        load_case(FEMTO, overrides={"operating.disk_pattern": {**base, **bad}})
+    with pytest.raises(ValueError, match="disk pattern method"):
+        BitPattern(1e-9, 18e-9, 25e-9, method="exact")
+
+
+def test_pattern_options_round_trip():
+    from hdd_sim_ros.core.airbearing.design.slider_file import case_to_dict
+    b = {"height_nm": 1.0, "island_diameter_nm": 18.0, "pitch_nm": 25.0, "method": "taylor", "taylor_order": 3,
+         "disk_motion": "static"}
+    case = load_case(FEMTO, overrides={"operating.disk_pattern": b})
+    p = case.conditions.disk_pattern
+    assert (p.method, p.taylor_order, p.disk_motion) == ("taylor", 3, "static")
+    assert case_to_dict(case)["operating"]["disk_pattern"] == pytest.approx(b)
+
+
+# -- the moving disk (eqs. 5.9-5.10 with the pattern carried at the disk speed) -----------
+
+def test_moving_disk_stripes_give_the_closed_forms():
+    """Moving disk: across the flow the Couette gap is Mitsuya's moving-roughness value
+    2<H> - <H^-2>/<H^-3> (eq. 5.5 with alpha = 0, beta = 1); along the stripes (a pattern
+    uniform in the sliding direction, which the motion does not change) <H> as for the
+    static disk; the Poiseuille coefficients are those of the static cell (1e-12)."""
+    H = _stripes()
+    a11, a22, t11, t22 = cell_coefficients(H, moving=True)
+    s11, s22, _t11, _t22 = cell_coefficients(H)
+    assert (a11, a22) == pytest.approx((s11, s22), rel=1e-12)
+    assert t11 == pytest.approx(2 * np.mean(H) - np.mean(H**-2) / np.mean(H**-3), rel=1e-12)
+    assert t22 == pytest.approx(np.mean(H), rel=1e-12)
+
+
+def test_moving_couette_gap_mirrors_the_static_one_about_the_mean_gap():
+    """t_moving + t_static = 2 <H> for the island lattice (module docstring; 1e-12), and the
+    averaging method's beta = 1 (moving) and beta = 0 (static) gaps obey the same rule."""
+    h = 10e-9
+    p = BitPattern(3e-9, 18e-9, 25e-9)
+    phi = p.island_fraction()
+    mean = float(np.mean(h + (1 - phi) * p.height_m))
+    tm = homogenized_gap(p, h, moving=True)[1]
+    ts = homogenized_gap(p, h, moving=False)[1]
+    assert tm + ts == pytest.approx(2 * mean, rel=1e-12)
+    assert ts < mean < tm
+    # eq. 5.5: H~(beta = 1) - H~(beta = 0) = 2 (1 - alpha) (<H> - Hh)
+    am, bm = averaged_gap(p, h, 0.3, moving_disk=True)[1], averaged_gap(p, h, 0.3, moving_disk=False)[1]
+    f = 1 - p.recess_ratio
+    exact_mean = f * h + (1 - f) * (h + p.height_m)
+    alpha = mixing_ratio(0.3)
+    Hh = (f * h**-2 + (1 - f) * (h + p.height_m)**-2) / (f * h**-3 + (1 - f) * (h + p.height_m)**-3)
+    assert am - bm == pytest.approx(2 * (1 - alpha) * (exact_mean - Hh), rel=1e-12)
+
+
+# -- Taylor-expansion homogenization (eqs. 5.18-5.19) -----------------------------------
+
+from hdd_sim_ros.core.airbearing.bpm.taylor import TaylorCoefficients, cell_jets, taylor_error_table  # noqa: E402
+
+
+def test_taylor_jets_are_the_cell_problem_and_its_derivatives():
+    """Order 0 is the complete cell solve (1e-12); the first and second Taylor
+    coefficients match central differences of complete solves (1e-6 and 1e-4, the
+    differences' own truncation error)."""
+    p = BitPattern(2e-9, 18e-9, 25e-9)
+    phi = p.island_fraction(32)
+    h0, dh = 10e-9, 1e-11
+    a, t = cell_jets(h0 + (1 - phi) * p.height_m, 4)
+    ref = [homogenized_gap(p, h0 + k * dh, 32, phi) for k in (-1, 0, 1)]
+    assert (a[0], t[0]) == pytest.approx(ref[1], rel=1e-12)
+    for j, c in ((0, a), (1, t)):
+        d1 = (ref[2][j] - ref[0][j]) / (2 * dh)
+        d2 = (ref[2][j] - 2 * ref[1][j] + ref[0][j]) / dh**2 / 2
+        assert c[1] == pytest.approx(d1, rel=1e-6)
+        assert c[2] == pytest.approx(d2, rel=1e-4)
+
+
+def test_taylor_error_falls_with_order_on_the_femto_range():
+    """Taylor against complete homogenization on the femto's gaps (5 nm .. 100 h_p to the
+    island tops; h_p 2 nm): the error of a falls by orders of magnitude from order 2 to 4
+    and is below 1e-4 at order 4 for both coefficients (module docstring: ~0.41^(n+1) times
+    the pattern's share; measured 1.1e-6 and 1.2e-5)."""
+    p = BitPattern(2e-9, 18e-9, 25e-9)
+    err = taylor_error_table(p, np.geomspace(5e-9, 100 * p.height_m, 25), orders=(2, 3, 4), n=32)
+    assert err[4][0] < 1e-2 * err[2][0]
+    assert err[4][1] < err[3][1] < err[2][1]
+    assert max(err[4]) < 1e-4, err
+
+
+def test_methods_agree_on_a_small_pattern():
+    """For h_p << h the three methods give the same effective gap to O((h_p/h)^2): the
+    Taylor table equals the complete one to 1e-6, averaging within 0.1 % (h_p = 0.5 nm, h
+    = 10 nm)."""
+    from hdd_sim_ros.core.airbearing.bpm.homogenization import method_table
+    h = np.array([10e-9])
+    out = {m: method_table(BitPattern(0.5e-9, 18e-9, 25e-9, method=m), h, 32)[0] for m in ("complete", "taylor",
+                                                                                         "averaging")}
+    assert out["taylor"] == pytest.approx(out["complete"], rel=1e-6)
+    assert out["averaging"] == pytest.approx(out["complete"], rel=1e-3)

@@ -1,8 +1,11 @@
 """Air-bearing modes of a flying slider: tap it, record the response, identify the modes.
 
     hdd-sim dynamics config/sliders/femto_multidepth.yaml [--grid 65] [--dt-us 0.05]
-        [--duration-us 100] [--json] [--plots DIR]
+        [--duration-us 100] [--pattern 2/18/25 [--pattern-method taylor]] [--json] [--plots DIR]
     hdd-sim dynamics --cml FOLDER ...                        (CML Air rail.dat + run.dat)
+
+Over bit-patterned media (the design's operating.disk_pattern, or --pattern H/D/P in nm)
+the film is the homogenized one of the moving disk (reference eq. 5.12, section 6.3).
 
 The slider flies at its steady attitude on a uniform grid, a short pulse of force and
 moments taps it, and the free response gives the air-bearing modes (natural frequency,
@@ -15,6 +18,7 @@ import sys
 import numpy as np
 
 from hdd_sim_ros.cli.arg_types import grid_nodes, positive_float, positive_int
+from hdd_sim_ros.cli.pattern_args import add_pattern_arguments, pattern_overrides
 from hdd_sim_ros.cli.steady import add_arguments as add_slider_arguments, load_case
 from hdd_sim_ros.units import HZ_PER_KHZ, M_PER_MM, M_PER_NM, RAD_PER_URAD, S_PER_US
 
@@ -27,6 +31,7 @@ def add_arguments(parser):
                         help="simulated time in us (default 100)")
     parser.add_argument("--tap-us", type=positive_float, default=0.5, help="tap pulse width in us (default 0.5)")
     parser.add_argument("--modes", type=positive_int, default=3, help="oscillating modes sought (default 3)")
+    add_pattern_arguments(parser)
 
 
 def _progress(step, steps, t_s, wall_s):
@@ -35,7 +40,16 @@ def _progress(step, steps, t_s, wall_s):
           file=sys.stderr, flush=True)
 
 
-def summary(result, grid, dt_s):
+def pattern_summary(pattern):
+    """JSON-ready description of a disk pattern (None: smooth)."""
+    if pattern is None:
+        return None
+    return {"height_nm": pattern.height_m / M_PER_NM, "island_diameter_nm": pattern.diameter_m / M_PER_NM,
+            "pitch_nm": pattern.pitch_m / M_PER_NM, "recess_ratio": pattern.recess_ratio, "method": pattern.method,
+            "disk_motion": pattern.disk_motion}
+
+
+def summary(result, grid, dt_s, pattern=None):
     """JSON-ready summary, units in the key names."""
     def shape(m):
         fh, pitch, roll = np.real(m.mode.shape)
@@ -51,13 +65,18 @@ def summary(result, grid, dt_s):
         "dt_us": dt_s / S_PER_US,
         "steps": int(result.steps),
         "wall_time_s": result.wall_time_s,
+        "disk_pattern": pattern_summary(pattern),
     }
 
 
 def main(args):
     from hdd_sim_ros.core.airbearing.dynamics.tap_test import tap_test
     try:
+        args.set = list(args.set) + [f"{k}={json.dumps(v)}" for k, v in pattern_overrides(args).items()]
         case = load_case(args)
+        if hasattr(case.conditions.disk_pattern, "zones"):
+            raise ValueError("operating.disk_zones: a tap test needs one pattern (or none); fly zones with "
+                             "hdd-sim transition")
         result = tap_test(case.geometry, case.conditions, grid=(args.grid, args.grid), dt_s=args.dt_us * S_PER_US,
                           duration_s=args.duration_us * S_PER_US, tap_s=args.tap_us * S_PER_US, modes=args.modes,
                           forces=case.forces if case.forces is not None and case.forces.any else None,
@@ -65,7 +84,7 @@ def main(args):
     except (ValueError, OSError) as exc:
         print(f"hdd-sim dynamics: {exc}", file=sys.stderr)
         return 2
-    out = summary(result, args.grid, args.dt_us * S_PER_US)
+    out = summary(result, args.grid, args.dt_us * S_PER_US, case.conditions.disk_pattern)
     if args.plots:
         from hdd_sim_ros.airbearing_plots import write_tap_plots
         out["plots"] = [str(p) for p in write_tap_plots(result, args.plots)]
@@ -73,6 +92,10 @@ def main(args):
         print(json.dumps(out))
         return 0
     s = out["steady"]
+    if out["disk_pattern"] is not None:
+        b = out["disk_pattern"]
+        print(f"disk pattern: islands {b['height_nm']:g} nm high, {b['island_diameter_nm']:g} nm across, pitch "
+              f"{b['pitch_nm']:g} nm (recess ratio {b['recess_ratio']:.3f}, {b['method']})")
     print(f"steady: FH {s['fh_nm']:.3f} nm   pitch {s['pitch_urad']:.2f} urad   roll {s['roll_urad']:.3f} urad")
     print(f"{'mode':>4} {'f [kHz]':>9} {'damping':>8}  {'kind':8} {'nodal x [mm]':>12}  share")
     for k, m in enumerate(out["modes"], 1):

@@ -26,6 +26,24 @@ give the closed forms to rounding; one sparse LU serves both right-hand sides.
 Averaging (Mitsuya's averaged Reynolds equation, eqs. 5.4-5.5) gives
 H~^3 = alpha <H>^3 + (1 - alpha) / <H^-3> and H~ = alpha <H> + (1 - alpha) Hh + 2 beta (1 -
 alpha) (<H> - Hh), Hh = <H^-2>/<H^-3>, with the mixing ratio alpha of Table 5.1.
+
+The moving disk (eqs. 5.9-5.10, 5.13-5.14). The pattern rides on the disk: H = H_0 -
+H^D(y - c tau e_U), and the rapid storage term sigma dH/dtau = sigma c e_U . grad H^D adds
+to the Couette source of the chi problem. With the pattern moving at the disk's speed U,
+c = U / (omega L) and sigma c = 2 Lambda exactly (sigma = 12 mu omega L^2 / (p_a h^2),
+Lambda = 6 mu U L / (p_a h^2)), so the factor (1 - sigma/Lambda) of eq. 5.10 (the
+reference writes the pattern's rapid speed as 1) is 1 - 2 = -1: the source is
+-div(H e_i), chi_moving = -chi_static and::
+
+    T_moving = 2 <H> - T_static
+
+(the Poiseuille tensor A and the storage gap <H> are the same). For transverse stripes
+this is Mitsuya's moving-disk Couette gap 2<H> - Hh (beta = 1 of eq. 5.5), for
+longitudinal stripes <H> either way (the pattern does not change along e_U). The rapid
+time average (the double bar of eq. 5.14) changes nothing: the cell problem is
+translation invariant, so every instant of the moving cell has the same coefficients.
+``BitPattern.disk_motion`` selects "moving" (default: the disk carries the pattern) or
+"static" (the reference's steady local problem 5.17, for comparison).
 """
 from __future__ import annotations
 
@@ -47,22 +65,43 @@ MIXING_RATIO_TABLE = (
 
 CELL_NODES = 64
 CELL_SUBSAMPLES = 4
+DISK_MOTIONS = ("moving", "static")
+"""``BitPattern.disk_motion``: the local problems of the moving disk (eq. 5.10) or the static one (5.17)."""
 
 
 @dataclass(frozen=True)
 class BitPattern:
-    """Cylindrical islands: ``height_m`` above the recess, ``diameter_m``, square-lattice ``pitch_m``."""
+    """Cylindrical islands: ``height_m`` above the recess (0: a smooth disk, exactly),
+    ``diameter_m``, square-lattice ``pitch_m``; ``method`` of the effective gap (one of
+    :data:`METHODS`: "complete" cell solves, "taylor" expansions of order ``taylor_order``
+    about a few cell solves (:mod:`.taylor`), "averaging" eqs. 5.4-5.5); ``disk_motion``
+    one of :data:`DISK_MOTIONS` (module docstring)."""
 
     height_m: float
     diameter_m: float
     pitch_m: float
+    method: str = "complete"
+    taylor_order: int = 4
+    disk_motion: str = "moving"
 
     def __post_init__(self):
-        for name in ("height_m", "diameter_m", "pitch_m"):
+        for name in ("diameter_m", "pitch_m"):
             require_positive(f"disk pattern {name}", getattr(self, name))
+        if not (math.isfinite(self.height_m) and self.height_m >= 0):
+            raise ValueError(f"disk pattern height_m: must be >= 0 (0: smooth disk), got {self.height_m!r}")
         if self.diameter_m > self.pitch_m:
             raise ValueError(f"disk pattern diameter_m {self.diameter_m:g} exceeds pitch_m {self.pitch_m:g}: "
                              f"islands would overlap; use diameter_m <= pitch_m")
+        if self.method not in METHODS:
+            raise ValueError(f"disk pattern method: {self.method!r} unknown; valid: {', '.join(METHODS)}")
+        if self.disk_motion not in DISK_MOTIONS:
+            raise ValueError(f"disk pattern disk_motion: {self.disk_motion!r} unknown; valid: {', '.join(DISK_MOTIONS)}")
+        if not (isinstance(self.taylor_order, int) and 0 <= self.taylor_order <= MAX_TAYLOR_ORDER):
+            raise ValueError(f"disk pattern taylor_order: must be an integer 0..{MAX_TAYLOR_ORDER}, got {self.taylor_order!r}")
+
+    @property
+    def moving(self) -> bool:
+        return self.disk_motion == "moving"
 
     @property
     def recess_ratio(self) -> float:
@@ -76,7 +115,7 @@ class BitPattern:
         return inside.reshape(n, sub, n, sub).mean(axis=(1, 3))
 
 
-def _periodic_operator(k_x, k_y, n):
+def periodic_operator(k_x, k_y, n):
     """-div(k grad .) on an n x n periodic grid of unit spacing h = 1/n, with face
     conductivities k_x (between (i, j) and (i, j+1)) and k_y (between (i, j) and (i+1, j))."""
     idx = np.arange(n * n).reshape(n, n)
@@ -90,9 +129,10 @@ def _periodic_operator(k_x, k_y, n):
     return sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n * n, n * n))
 
 
-def cell_coefficients(H: np.ndarray) -> tuple[float, float, float, float]:
+def cell_coefficients(H: np.ndarray, moving: bool = False) -> tuple[float, float, float, float]:
     """Homogenized (A_11, A_22, T_11, T_22) of a periodic cell with gap field ``H`` (n, n)
-    (any unit; A in that unit cubed), the flow direction 1 along the second axis."""
+    (any unit; A in that unit cubed), the flow direction 1 along the second axis;
+    ``moving``: T of the moving disk, 2 <H> - T_static (module docstring)."""
     H = np.asarray(H, float)
     n = H.shape[0]
     if H.shape != (n, n) or n < 4 or np.any(H <= 0):
@@ -106,7 +146,7 @@ def cell_coefficients(H: np.ndarray) -> tuple[float, float, float, float]:
         H_f = k_f * 0.5 * (H / k + Hb / kb)
         out.append((k_f, H_f))
     (kx, Hx), (ky, Hy) = out
-    A = _periodic_operator(kx, ky, n).tolil()
+    A = periodic_operator(kx, ky, n).tolil()
     # the periodic operator is singular by the constants: pin node 0 (its equation follows
     # from the others, whose sum is zero); only gradients of the solutions are used
     A[0, :] = 0.0
@@ -126,16 +166,22 @@ def cell_coefficients(H: np.ndarray) -> tuple[float, float, float, float]:
         dc = (np.roll(c, -1, axis=axis) - c) * n
         results.append((float(np.mean(kf * (1.0 + dw))), float(np.mean(Hf + kf * dc))))
     (a11, t11), (a22, t22) = results
+    if moving:
+        mean = float(np.mean(H))
+        t11, t22 = 2.0 * mean - t11, 2.0 * mean - t22
     return a11, a22, t11, t22
 
 
-def homogenized_gap(pattern: BitPattern, h_m: float, n: int = CELL_NODES, phi=None) -> tuple[float, float]:
+def homogenized_gap(pattern: BitPattern, h_m: float, n: int = CELL_NODES, phi=None,
+                    moving: bool | None = None) -> tuple[float, float]:
     """(a, t): effective H^3 (m^3) and Couette gap (m) of the pattern at gap ``h_m`` to the
     island tops (isotropic: the mean of the two directions, equal by symmetry); ``phi``: the
-    pattern's :meth:`BitPattern.island_fraction` on ``n`` volumes if already at hand."""
+    pattern's :meth:`BitPattern.island_fraction` on ``n`` volumes if already at hand;
+    ``moving`` (default: the pattern's ``disk_motion``): t of the moving disk, 2 <H> -
+    t_static (module docstring)."""
     phi = pattern.island_fraction(n) if phi is None else phi
     H = h_m + (1.0 - phi) * pattern.height_m
-    a11, a22, t11, t22 = cell_coefficients(H)
+    a11, a22, t11, t22 = cell_coefficients(H, pattern.moving if moving is None else moving)
     return 0.5 * (a11 + a22), 0.5 * (t11 + t22)
 
 
@@ -145,9 +191,11 @@ def mixing_ratio(ph: float) -> float:
     return float(np.interp(math.log(max(ph, 1e-12)), np.log(x), y))
 
 
-def averaged_gap(pattern: BitPattern, h_m: float, ph: float, moving_disk: bool = True) -> tuple[float, float]:
+def averaged_gap(pattern: BitPattern, h_m: float, ph: float, moving_disk: bool | None = None) -> tuple[float, float]:
     """(H~^3, H~) of the averaging method (eqs. 5.4-5.5) at gap ``h_m`` to the island tops;
-    ``ph`` the pattern height as Table 5.1 counts it."""
+    ``ph`` the pattern height as Table 5.1 counts it; ``moving_disk`` (beta = 1; default the
+    pattern's ``disk_motion``)."""
+    moving_disk = pattern.moving if moving_disk is None else moving_disk
     f = 1.0 - pattern.recess_ratio       # island area fraction
     H1, H2 = h_m, h_m + pattern.height_m
     mean = f * H1 + (1 - f) * H2
@@ -162,23 +210,64 @@ TABLE_POINTS = 41
 DENSE_POINTS = 4001
 TABLE_RANGE = (1e-2, 1e2)
 """Effective-gap tables span h / h_p in TABLE_RANGE on TABLE_POINTS log-spaced gaps."""
+MAX_TAYLOR_ORDER = 6
+METHODS = ("complete", "taylor", "averaging")
+"""``BitPattern.method``: how the table's effective gaps are found (:func:`method_table`)."""
+
+
+def _complete_table(pattern: BitPattern, h_m: np.ndarray, n: int) -> np.ndarray:
+    """(len(h), 2) (a, t) from one cell solve per gap (eqs. 5.9-5.10 / 5.16-5.17)."""
+    phi = pattern.island_fraction(n)
+    return np.array([homogenized_gap(pattern, float(v), n, phi) for v in h_m])
+
+
+def _averaging_table(pattern: BitPattern, h_m: np.ndarray, n: int) -> np.ndarray:
+    """(len(h), 2) (H~^3, H~) of eqs. 5.4-5.5, Table 5.1's PH read as h_p / h (the pattern
+    height against the local gap to the island tops)."""
+    return np.array([averaged_gap(pattern, float(v), pattern.height_m / float(v)) for v in h_m])
+
+
+def _taylor_table(pattern: BitPattern, h_m: np.ndarray, n: int) -> np.ndarray:
+    """(len(h), 2) from Taylor expansions about a few cell solves (:mod:`.taylor`)."""
+    from hdd_sim_ros.core.airbearing.bpm.taylor import TaylorCoefficients
+    return TaylorCoefficients(pattern, order=pattern.taylor_order, n=n)(h_m)
+
+
+TABLE_METHODS = {"complete": _complete_table, "taylor": _taylor_table, "averaging": _averaging_table}
+"""Method name -> table builder (pattern, gaps (m), cell nodes) -> (len, 2) (a m^3, t m)."""
+
+
+def method_table(pattern: BitPattern, h_m, n: int = CELL_NODES) -> np.ndarray:
+    """(len(h_m), 2) effective (a, t) at the gaps ``h_m`` by the pattern's ``method``."""
+    return TABLE_METHODS[pattern.method](pattern, np.atleast_1d(np.asarray(h_m, float)), n)
 
 
 class EffectiveGap:
     """The homogenized gap functions of a pattern: a(h) (effective H^3, m^3) and t(h)
-    (Couette gap, m) and their derivatives, from cell solves at log-spaced gaps to the
-    island tops (TABLE_RANGE times h_p) and cubic splines in log h of the ratios to the mean
-    gap m = h + recess_ratio h_p: a/m^3 and t/m, which tend to 1 as O((h_p/h)^2) for
-    h >> h_p (a far pattern only shifts the mean gap): above the table they follow that
-    tail from the end values, below it they keep the end values."""
+    (Couette gap, m) and their derivatives, from the pattern's method (:data:`METHODS`) at
+    log-spaced gaps to the island tops (TABLE_RANGE times h_p) and cubic splines in log h of
+    the ratios to the mean gap m = h + recess_ratio h_p: a/m^3 and t/m, which tend to 1 as
+    O((h_p/h)^2) for h >> h_p (a far pattern only shifts the mean gap): above the table they
+    follow that tail from the end values, below it they keep the end values. A pattern of
+    height 0 is the smooth disk exactly (h^3, h, 3 h^2, 1).
+
+    ``mean_shift_m``: the mean gap over a cell is h + mean_shift_m (the storage gap H-bar of
+    eq. 5.12). The pattern is uniform: ``position_dependent`` is False (a :class:`.zones.ZonedGap`
+    answers per point and time).
+    """
+
+    position_dependent = False
 
     def __init__(self, pattern: BitPattern, n: int = CELL_NODES):
         from scipy.interpolate import CubicSpline
         self.pattern = pattern
         self._shift = pattern.recess_ratio * pattern.height_m
+        self.mean_shift_m = self._shift
+        self.smooth = pattern.height_m == 0.0
+        if self.smooth:
+            return
         h = pattern.height_m * np.geomspace(*TABLE_RANGE, TABLE_POINTS)
-        phi = pattern.island_fraction(n)
-        at = np.array([homogenized_gap(pattern, float(v), n, phi) for v in h])
+        at = method_table(pattern, h, n)
         m = h + self._shift
         lnh = np.log(h)
         ra, rt = CubicSpline(lnh, at[:, 0] / m**3), CubicSpline(lnh, at[:, 1] / m)
@@ -191,6 +280,8 @@ class EffectiveGap:
     def __call__(self, h_m):
         """(a, t, da/dh, dt/dh) at gaps ``h_m`` (array, m, to the island tops)."""
         h = np.asarray(h_m, float)
+        if self.smooth:
+            return h * h * h, h.copy(), 3.0 * h * h, np.ones_like(h)
         lnh = np.log(h)
         x, (RA, DRA, RT, DRT) = self._x, self._tables
         ra, rt = np.interp(lnh, x, RA), np.interp(lnh, x, RT)
@@ -208,12 +299,25 @@ class EffectiveGap:
         m3 = m**3
         return ra * m3, rt * m, 3 * m * m * ra + m3 * dra, rt + m * drt
 
+    def coefficients(self, h_m, x_m=None, y_m=None, t_s=None):
+        """:meth:`__call__` (a uniform pattern does not depend on place or time)."""
+        return self(h_m)
+
+    def mean_shift(self, x_m=None, y_m=None, t_s=None):
+        """The mean-gap shift (m) of the pattern anywhere: ``mean_shift_m``."""
+        return self.mean_shift_m
+
 
 @lru_cache(maxsize=16)
-def effective_gap(pattern: BitPattern) -> EffectiveGap:
-    """The (cached) :class:`EffectiveGap` of ``pattern``: about 1-2 s of cell solves per pattern."""
+def effective_gap(pattern):
+    """The (cached) :class:`EffectiveGap` of a :class:`BitPattern` (about 1-2 s of cell
+    solves per pattern by the complete method), or the :class:`.zones.ZonedGap` of a
+    :class:`.zones.ZonedDisk`."""
+    if hasattr(pattern, "zones"):
+        from hdd_sim_ros.core.airbearing.bpm.zones import ZonedGap
+        return ZonedGap(pattern)
     return EffectiveGap(pattern)
 
 
 __all__ = ["BitPattern", "EffectiveGap", "effective_gap", "cell_coefficients", "homogenized_gap", "averaged_gap", "mixing_ratio",
-           "MIXING_RATIO_TABLE"]
+           "method_table", "periodic_operator", "MIXING_RATIO_TABLE", "METHODS", "DISK_MOTIONS", "TABLE_METHODS", "MAX_TAYLOR_ORDER"]

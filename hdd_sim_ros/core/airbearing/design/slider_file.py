@@ -12,6 +12,7 @@ solver option dict -> :class:`SliderCase`. ``save_slider(case, path)`` writes th
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import re
 from dataclasses import dataclass, field
@@ -21,7 +22,8 @@ import yaml
 
 from hdd_sim_ros.units import M_PER_MM, M_PER_NM, M_PER_UM, RAD_PER_URAD, STANDARD_GRAVITY_M_S2
 from hdd_sim_ros.core.validate import require_positive
-from hdd_sim_ros.core.airbearing.bpm.homogenization import BitPattern
+from hdd_sim_ros.core.airbearing.bpm.homogenization import DISK_MOTIONS, MAX_TAYLOR_ORDER, METHODS, BitPattern
+from hdd_sim_ros.core.airbearing.bpm.zones import Zone, ZonedDisk
 from hdd_sim_ros.core.airbearing.design.conditions import SEA_LEVEL_PRESSURE_PA, SLIP_MODELS, STANDARD_TEMPERATURE_C, AirProperties, OperatingConditions
 from hdd_sim_ros.core.airbearing.design.geometry import BUMP_SHAPES, BumpProtrusion, MapProtrusion, Rail, SliderGeometry, WallProfile
 from hdd_sim_ros.core.airbearing.reynolds.interface_forces import InterfaceForces
@@ -92,8 +94,10 @@ SCHEMA = {
     "operating": {"rpm": (True, NUM), "radius_mm": (True, NUM), "skew_deg": (False, NUM),
                   "preload_gf": (True, NUM), "load_offset_x_mm": (False, NUM), "load_offset_y_mm": (False, NUM),
                   "pitch_torque_unm": (False, NUM), "roll_torque_unm": (False, NUM), "slip": (False, STR),
-                  "air": (False, MAP), "disk_pattern": (False, MAP), "shear_moment": (False, BOOL)},
-    "operating.disk_pattern": {"height_nm": (True, NUM), "island_diameter_nm": (True, NUM), "pitch_nm": (True, NUM)},
+                  "air": (False, MAP), "disk_pattern": (False, MAP), "disk_zones": (False, LIST), "shear_moment": (False, BOOL)},
+    "operating.disk_pattern": {"height_nm": (True, NUM), "island_diameter_nm": (True, NUM), "pitch_nm": (True, NUM),
+                               "method": (False, STR), "taylor_order": (False, INT), "disk_motion": (False, STR)},
+    "operating.disk_zones[]": {"wedge_deg": (True, NUM), "pattern": (False, MAP), "name": (False, STR)},
     "operating.air": {"standard_air": (False, BOOL), "temperature_c": (False, NUM), "ambient_kpa": (False, NUM),
                       "mean_free_path_nm": (False, NUM), "viscosity_pa_s": (False, NUM)},
     "interface_forces": {"intermolecular": (False, BOOL), "hamaker_a_j": (False, NUM), "hamaker_b_jm6": (False, NUM),
@@ -301,16 +305,9 @@ def _conditions(o: dict) -> OperatingConditions:
     slip = o.get("slip", "fukui_kaneko")
     if slip not in SLIP_MODELS:
         raise ValueError(f"operating.slip: {slip!r} unknown; valid: {', '.join(SLIP_MODELS)}")
-    pattern = None
-    if "disk_pattern" in o:
-        b = o["disk_pattern"]
-        _check_section(b, "operating.disk_pattern", "operating.disk_pattern")
-        for key in ("height_nm", "island_diameter_nm", "pitch_nm"):
-            require_positive(f"operating.disk_pattern.{key}", b[key])
-        if b["island_diameter_nm"] > b["pitch_nm"]:
-            raise ValueError(f"operating.disk_pattern.island_diameter_nm: {b['island_diameter_nm']!r} exceeds "
-                             f"pitch_nm {b['pitch_nm']!r} (islands would overlap)")
-        pattern = BitPattern(b["height_nm"] * M_PER_NM, b["island_diameter_nm"] * M_PER_NM, b["pitch_nm"] * M_PER_NM)
+    pattern = _disk_pattern(o["disk_pattern"], "operating.disk_pattern") if "disk_pattern" in o else None
+    if "disk_zones" in o and pattern is not None:
+        raise ValueError("operating.disk_zones: give either disk_pattern (one pattern everywhere) or disk_zones, not both")
     return OperatingConditions(
         rpm=float(o["rpm"]), radius_m=o["radius_mm"] * M_PER_MM, skew_rad=math.radians(o.get("skew_deg", 0.0)),
         preload_n=o["preload_gf"] * KG_PER_GRAM * STANDARD_GRAVITY_M_S2,
@@ -319,11 +316,68 @@ def _conditions(o: dict) -> OperatingConditions:
         air=air, slip=slip, disk_pattern=pattern, shear_moment=o.get("shear_moment", SHEAR_MOMENT_DEFAULT))
 
 
+def _disk_pattern(b, where: str) -> BitPattern:
+    """A BitPattern from a ``disk_pattern`` mapping at ``where`` (errors name the field)."""
+    _check_section(b, "operating.disk_pattern", where)
+    if not (b["height_nm"] >= 0 and math.isfinite(b["height_nm"])):
+        raise ValueError(f"{where}.height_nm: must be >= 0 (0: a smooth disk), got {b['height_nm']!r}")
+    for key in ("island_diameter_nm", "pitch_nm"):
+        require_positive(f"{where}.{key}", b[key])
+    if b["island_diameter_nm"] > b["pitch_nm"]:
+        raise ValueError(f"{where}.island_diameter_nm: {b['island_diameter_nm']!r} exceeds "
+                         f"pitch_nm {b['pitch_nm']!r} (islands would overlap)")
+    method = b.get("method", "complete")
+    if method not in METHODS:
+        raise ValueError(f"{where}.method: {method!r} unknown; valid: {', '.join(METHODS)}")
+    motion = b.get("disk_motion", "moving")
+    if motion not in DISK_MOTIONS:
+        raise ValueError(f"{where}.disk_motion: {motion!r} unknown; valid: {', '.join(DISK_MOTIONS)}")
+    order = b.get("taylor_order", 4)
+    if not 0 <= order <= MAX_TAYLOR_ORDER:
+        raise ValueError(f"{where}.taylor_order: must be 0..{MAX_TAYLOR_ORDER}, got {order!r}")
+    if "taylor_order" in b and method != "taylor":
+        raise ValueError(f"{where}.taylor_order: only used with method: taylor (method is {method!r})")
+    return BitPattern(b["height_nm"] * M_PER_NM, b["island_diameter_nm"] * M_PER_NM, b["pitch_nm"] * M_PER_NM,
+                      method=method, taylor_order=int(order), disk_motion=motion)
+
+
+def _pattern_dict(b: BitPattern) -> dict:
+    nm = 1.0 / M_PER_NM
+    out = {"height_nm": b.height_m * nm, "island_diameter_nm": b.diameter_m * nm, "pitch_nm": b.pitch_m * nm}
+    if b.method != "complete":
+        out["method"] = b.method
+    if b.method == "taylor":
+        out["taylor_order"] = b.taylor_order
+    if b.disk_motion != "moving":
+        out["disk_motion"] = b.disk_motion
+    return out
+
+
+def _disk_zones(zones, geometry, conditions) -> ZonedDisk:
+    """A ZonedDisk from the ``operating.disk_zones`` list, seen from this slider's frame."""
+    if not isinstance(zones, list) or not zones:
+        raise ValueError("operating.disk_zones: must be a non-empty list of zones "
+                         "({wedge_deg: ..., pattern: {...}} or {wedge_deg: ...} for a smooth zone)")
+    out = []
+    for k, z in enumerate(zones):
+        where = f"operating.disk_zones[{k}]"
+        _check_section(z, "operating.disk_zones[]", where)
+        if not (math.isfinite(z["wedge_deg"]) and z["wedge_deg"] > 0):
+            raise ValueError(f"{where}.wedge_deg: must be > 0 (a zone of zero width), got {z['wedge_deg']!r}")
+        pattern = _disk_pattern(z["pattern"], f"{where}.pattern") if "pattern" in z else None
+        out.append(Zone(math.radians(z["wedge_deg"]), pattern, str(z.get("name", ""))))
+    return ZonedDisk(tuple(out), geometry.length_m, geometry.width_m, conditions.radius_m, conditions.skew_rad,
+                     conditions.omega_rad_s)
+
+
 def case_from_dict(raw: dict, source: str = "") -> SliderCase:
     """Validated SliderCase from an already parsed YAML mapping."""
     _check_section(raw, "", "")
     geometry = _geometry(raw)
     conditions = _conditions(raw["operating"])
+    if "disk_zones" in raw["operating"]:
+        conditions = dataclasses.replace(conditions, disk_pattern=_disk_zones(raw["operating"]["disk_zones"],
+                                                                              geometry, conditions))
     forces = None
     if "interface_forces" in raw:
         f = raw["interface_forces"]
@@ -401,10 +455,12 @@ def case_to_dict(case: SliderCase) -> dict:
         "slip": c.slip, "shear_moment": c.shear_moment,
         "air": {"standard_air": False, "ambient_kpa": c.air.ambient_pa / 1e3,
                 "mean_free_path_nm": c.air.mean_free_path_m * nm, "viscosity_pa_s": c.air.viscosity_pa_s}}
-    if c.disk_pattern is not None:
-        b = c.disk_pattern
-        out["operating"]["disk_pattern"] = {"height_nm": b.height_m * nm, "island_diameter_nm": b.diameter_m * nm,
-                                            "pitch_nm": b.pitch_m * nm}
+    if isinstance(c.disk_pattern, ZonedDisk):
+        out["operating"]["disk_zones"] = [
+            {"wedge_deg": math.degrees(z.wedge_rad), **({"name": z.name} if z.name else {}),
+             **({} if z.pattern is None else {"pattern": _pattern_dict(z.pattern)})} for z in c.disk_pattern.zones]
+    elif c.disk_pattern is not None:
+        out["operating"]["disk_pattern"] = _pattern_dict(c.disk_pattern)
     if case.forces is not None:
         out["interface_forces"] = {k: (getattr(case.forces, si) if f is None else getattr(case.forces, si) / f)
                                    for k, (si, f) in FORCE_KEYS.items()}

@@ -23,6 +23,13 @@ smaller than ``NOISE_FACTOR`` times |J^-1| times that uncertainty is converged (
 below it would cycle between iterates ~1e-19 m apart). A step that does not converge in
 ``max_iter``, or whose Jacobian is singular, raises
 :class:`..reynolds.transient.FilmStepFailed` (nothing committed; cut dt and retry).
+
+Bit-patterned media (issue 13): ``conditions.disk_pattern`` a :class:`..bpm.BitPattern`
+flies the homogenized film of the moving disk (reference eq. 5.12; :mod:`.transient`), a
+:class:`..bpm.zones.ZonedDisk` moves its zones under the slider with time (reference 6.2);
+the steady start is the flight with the zones where they are at t = 0. A pattern taller
+than the steady flying height (its minimum gap) is refused by name: the homogenized film
+is the model of islands below the slider's lowest point.
 """
 from __future__ import annotations
 
@@ -49,6 +56,27 @@ NOISE_FACTOR = 8.0
 """Updates below NOISE_FACTOR times the update the residual's own uncertainty makes
 (|J^-1| (tolerance of the pressure and round-off of the residual's terms)) count as converged."""
 EPS = float(np.finfo(float).eps)
+
+
+def check_pattern(conditions, min_gap_m: float, geometry=None) -> None:
+    """ValueError naming the field if a pattern of ``conditions.disk_pattern`` (or of one of
+    its zones) is taller than ``min_gap_m`` (the steady flying height), or a zoned disk was
+    built for another slider frame."""
+    pattern = getattr(conditions, "disk_pattern", None)
+    if pattern is None:
+        return
+    if hasattr(pattern, "zones"):
+        if geometry is not None:
+            pattern.check_frame(geometry.length_m, geometry.width_m, conditions.radius_m, conditions.skew_rad,
+                                conditions.omega_rad_s)
+        items = [(f"operating.disk_zones[{k}].pattern", z.pattern) for k, z in enumerate(pattern.zones)]
+    else:
+        items = [("operating.disk_pattern", pattern)]
+    for where, p in items:
+        if p is not None and p.height_m > min_gap_m:
+            raise ValueError(f"{where}.height_nm: {p.height_m * 1e9:g} nm is taller than the flying height "
+                             f"(steady minimum gap {min_gap_m * 1e9:.3f} nm); the homogenized film needs "
+                             f"islands lower than the slider's lowest point")
 
 
 class SliderContact(ValueError):
@@ -148,6 +176,7 @@ class SliderDynamics:
                 raise ValueError(f"steady: need an AttitudeResult or (fh_m > 0, pitch_rad, roll_rad), got {steady!r}")
             P0 = None   # the steady pressure at that attitude (no force balance)
         self.setup = build_setup(geometry, conditions, grid, float(theta_s[0]), velocity=velocity, scheme=scheme)
+        check_pattern(conditions, float(np.min(self.setup.sampling.cv_gap_m(*theta_s))), geometry)
         self.balance = ForceBalance(self.setup, conditions, geometry, forces, None, velocity)
         self.reynolds = TransientReynolds(self.setup, conditions.omega_rad_s, theta_s, P0)
         L, W = grid.length_m, grid.width_m
@@ -165,6 +194,10 @@ class SliderDynamics:
         # for the suspension's preload and torques (equal to them within the steady tolerance)
         self.static = self.balance.loads(self.reynolds.P, theta_s)
         self.state = DynamicsState(0.0, self.q_s.copy(), np.zeros(3), np.zeros(3), self.static.copy())
+
+    @property
+    def t_s(self) -> float:
+        return self.state.t_s
 
     def attitude(self, q=None) -> np.ndarray:
         """(fh_m, pitch_rad, roll_rad) of coordinates q (default: the current state)."""
@@ -232,4 +265,4 @@ class SliderDynamics:
 
 
 __all__ = ["SliderBody", "SliderContact", "SliderDynamics", "DynamicsState", "ALTIC_DENSITY_KG_M3",
-           "FilmStepFailed", "NOISE_FACTOR"]
+           "FilmStepFailed", "NOISE_FACTOR", "check_pattern"]

@@ -23,6 +23,12 @@ Two ways to form the strip integrals, chosen by ``Grid.faces`` (:func:`.grid.mak
 
 The CV-average gap ``H_cv`` (storage terms) and the strips of the exponentially fitted
 flux always come from the sub-point samples.
+
+A bit-patterned disk (``setup.disk_pattern``, :mod:`..bpm`) replaces h^3 and h in the strip
+sums by the homogenized a(h) and t(h) of the samples (the rail edges stay exact through
+:func:`_ratio_corrected`) and the storage gap by the cell-mean gap h + shift (H-bar of
+reference eq. 5.12). A zoned disk (:class:`..bpm.zones.ZonedGap`, ``position_dependent``)
+answers per sample point and time: ``t_s`` says where its zones are under the slider.
 """
 from __future__ import annotations
 
@@ -82,28 +88,31 @@ class Strips:
 
 
 def face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
-                      derivatives: bool = False) -> FaceCoefficients:
+                      derivatives: bool = False, t_s: float | None = None) -> FaceCoefficients:
     """Face coefficients for the attitude (fh_m, pitch_rad, roll_rad); gap must be > 0.
 
     ``derivatives=True`` adds their exact derivatives with respect to the attitude
     (``dtheta``; the gap is linear in it: dh = dfh + (L - x) dpitch - (y - W/2) droll),
     for :func:`.reynolds.residual_theta_derivative`. ``setup`` : a
     :class:`.reynolds.ReynoldsSetup`; the strip integrals exact or sampled as
-    ``setup.sampling.grid.faces`` says (module docstring). The last result is kept on
-    ``setup`` (the coupled Newton asks for the same attitude with and without
-    derivatives); treat the returned arrays as read-only.
+    ``setup.sampling.grid.faces`` says (module docstring). ``t_s``: the time (s) for a
+    disk pattern that moves zones under the slider (None: its layout at t = 0; ignored
+    otherwise). The last result is kept on ``setup`` (the coupled Newton asks for the same
+    attitude with and without derivatives); treat the returned arrays as read-only.
     """
-    key = (float(fh_m), float(pitch_rad), float(roll_rad))
+    timed = getattr(setup.disk_pattern, "position_dependent", False)
+    t_key = (0.0 if t_s is None else float(t_s)) if timed else None
+    key = (float(fh_m), float(pitch_rad), float(roll_rad), t_key)
     last = getattr(setup, "_fc_last", None)
     if last is not None and last[0] == key and (last[1].dtheta is not None or not derivatives):
         return last[1]
-    out = _face_coefficients(setup, fh_m, pitch_rad, roll_rad, derivatives=derivatives)
+    out = _face_coefficients(setup, fh_m, pitch_rad, roll_rad, derivatives=derivatives, t_s=t_key)
     object.__setattr__(setup, "_fc_last", (key, out))
     return out
 
 
 def _face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
-                      derivatives: bool = False) -> FaceCoefficients:
+                      derivatives: bool = False, t_s: float | None = None) -> FaceCoefficients:
     """:func:`face_coefficients` without its one-entry cache."""
     s = setup.sampling
     g = s.grid
@@ -119,7 +128,7 @@ def _face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
     dY = np.diff(g.y_m) / L
     args = (setup, fh_m, pitch_rad, roll_rad, dX, dY, derivatives)
     if setup.disk_pattern is not None:
-        out = _patterned_sums(*args)
+        out = _patterned_sums(*args, t_s=t_s)
         if uses_exact_faces(s):   # rail edges as exact as on a smooth disk
             out = _ratio_corrected(s.face_integrals(fh_m, pitch_rad, roll_rad, href, derivatives=derivatives),
                                    out, _sampled_sums(*args))
@@ -138,6 +147,8 @@ def _face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
     G = np.r_[(g3x * dY_cv[:, None]).ravel(), (g3y * dX_cv[None, :]).ravel()]
     kd = kq * np.r_[hex_.ravel(), hey.ravel()]
     Hcv = np.einsum("iakb->ik", s.cv_gap_m(fh_m, pitch_rad, roll_rad)) / (g.sub_cell**2 * href)
+    if setup.disk_pattern is not None:   # the storage gap is the cell mean, H-bar of eq. 5.12
+        Hcv = Hcv + _cv_mean_shift(setup, t_s) / href
     strips = None
     if exponential:
         ma, mc = g.sub_along, g.sub_across
@@ -247,12 +258,31 @@ def _plane_weighted(qk, Qk, x_faces, ax, ay, c):
     return np.stack([Qk, ax[None] * Qk, -np.einsum("ijkl,ij->ikl", qk, ay) * c])
 
 
-def _patterned_sums(setup, fh_m, pitch_rad, roll_rad, dX, dY, derivatives):
+def _sample_points(setup, ax, ay):
+    """(x_m, y_m) of a sample layout from its plane factors ax = L - x, ay = y - W/2
+    (broadcast as :meth:`.grid.GapSampling.plane` does)."""
+    g = setup.sampling.grid
+    return g.length_m - ax[None, None], ay[:, :, None, None] + 0.5 * g.width_m
+
+
+def _cv_mean_shift(setup, t_s):
+    """(ny, nx) CV average of the pattern's mean-gap shift (m): a constant for a uniform
+    pattern, the zones' shifts over the CV sub-points for a zoned disk at ``t_s``."""
+    pat, s = setup.disk_pattern, setup.sampling
+    if not pat.position_dependent:
+        return pat.mean_shift_m
+    x, y = _sample_points(setup, s.cv_ax, s.cv_ay)
+    shift = np.broadcast_to(pat.mean_shift(x, y, t_s), s.cv_r.shape)
+    return np.einsum("iakb->ik", shift) / s.grid.sub_cell**2
+
+
+def _patterned_sums(setup, fh_m, pitch_rad, roll_rad, dX, dY, derivatives, t_s=None):
     """Strip sums of a bit-patterned disk (:mod:`.bpm`), sampled faces: the homogenized
     a(h) stands for h^3 and t(h) for h, so per strip I3 = sum h_ref^3/a dX and I2 = sum
     h_ref^2 t/a dX; g3 = <1/I3>, hc = <I2/I3>. Returns (g3x, hcx, g3y, hcy[, dg3x, dhcx,
-    dg3y, dhcy]) as :func:`_sampled_sums`."""
+    dg3y, dhcy]) as :func:`_sampled_sums`. A zoned disk is asked per sample point at ``t_s``."""
     s, href = setup.sampling, setup.h_ref_m
+    pat = setup.disk_pattern
     out = []
     for x_faces, r, ax, ay, dlen in ((True, s.xf_r, s.xf_ax, s.xf_ay, dX[None, None, :]),
                                      (False, s.yf_r, s.yf_ax, s.yf_ay, dY[:, None, None])):
@@ -263,7 +293,10 @@ def _patterned_sums(setup, fh_m, pitch_rad, roll_rad, dX, dY, derivatives):
         h = s.plane(ax, ay, fh_m, pitch_rad, roll_rad) + r
         if h.min() <= 0:
             raise ValueError(TOUCHING)
-        a, t, da, dt = setup.disk_pattern(h)
+        if pat.position_dependent:
+            a, t, da, dt = pat.coefficients(h, *_sample_points(setup, ax, ay), t_s)
+        else:
+            a, t, da, dt = pat(h)
         c = dlen / r.shape[m_a]
         u, v = href**3 / a, href**2 * t / a
         I3, I2 = np.einsum(along, u) * c, np.einsum(along, v) * c

@@ -28,6 +28,17 @@ disk (or touches it) the step is solved on the floored gap ``max(h, gap_floor_m)
 pressure) raises :class:`FilmStepFailed` with the step, the attitude and the residual, so
 a coupled integrator can cut the step and retry; no other exception and no silently
 accepted non-converged step leaves ``trial``. ``info`` tells how the last trial was solved.
+
+Bit-patterned media (issue 13; reference eq. 5.12): over a patterned disk
+(``setup.disk_pattern``) the step solves the homogenized global problem
+``div(A* grad P) - div(P Theta* Lambda) = sigma d(P H-bar)/dT`` -- the face coefficients
+carry the homogenized a(h), t(h) of the moving disk (:mod:`..bpm.homogenization`) and the
+storage the cell-mean gap H-bar (``FaceCoefficients.H_cv``). A zoned disk
+(:class:`..bpm.zones.ZonedGap`) moves its zones under the slider with the disk: every
+trial asks for the coefficients at its own time ``t_s + dt_s``, so the storage term sees
+H-bar change under a fixed slider as a zone boundary passes. The gap floor is not
+available there (:class:`.gap_floor.FlooredFaces` has no patterned faces): a patterned
+trial at a gap <= 0 fails with :class:`FilmStepFailed`.
 """
 from __future__ import annotations
 
@@ -143,24 +154,25 @@ class TransientReynolds:
         solves the steady equation there
     tol : Newton tolerance on max|dP| of each step
     gap_floor_m : the floor of the gap the steps see (m, module docstring); None: no floor
-        (a trial at a gap <= 0 fails)
+        (a trial at a gap <= 0 fails); ignored over a patterned disk (module docstring)
+    t0_s : the time of ``theta0`` (s; where a zoned disk's zones are at the start)
     """
 
     def __init__(self, setup: ReynoldsSetup, omega_rad_s: float, theta0, P0=None, tol: float = 1e-10,
-                 gap_floor_m: float | None = GAP_FLOOR_M):
+                 gap_floor_m: float | None = GAP_FLOOR_M, t0_s: float = 0.0):
         if not omega_rad_s > 0:
             raise ValueError(f"omega_rad_s: must be > 0 (the time scale), got {omega_rad_s!r}")
-        if setup.disk_pattern is not None:
-            raise ValueError("operating.disk_pattern: the time-dependent solve does not model a "
-                             "bit-patterned disk yet (its storage term needs the moving pattern, eq. "
-                             "5.12); fly it with hdd-sim steady")
+        if not np.isfinite(t0_s):
+            raise ValueError(f"t0_s: must be finite, got {t0_s!r}")
         self.setup = setup
+        self.t_s = float(t0_s)   # the time of the committed level
+        self._timed = bool(getattr(setup.disk_pattern, "position_dependent", False))
         self.omega = float(omega_rad_s)
         self.tol = float(tol)
         self._dH = _cv_gap_derivative(setup)
         theta0 = tuple(float(v) for v in theta0)
         self._lu = None   # the last LU of the pressure Jacobian (chord iterations, sensitivities)
-        coeffs0 = face_coefficients(setup, *theta0)
+        coeffs0 = face_coefficients(setup, *theta0, t_s=self.t_s)
         if P0 is None:
             sol = solve_reynolds(setup, coeffs0, tol=self.tol)
             if not sol.converged:
@@ -174,7 +186,8 @@ class TransientReynolds:
         self._trial = None
         self._exact = None   # (theta, FaceCoefficients) of the last exact evaluation
         self.taylor_limit = TAYLOR_LIMIT
-        self.floor = None if gap_floor_m is None else FlooredFaces(setup, gap_floor_m)
+        patterned = setup.disk_pattern is not None
+        self.floor = None if gap_floor_m is None or patterned else FlooredFaces(setup, gap_floor_m)
         self.info = None     # TrialInfo of the last trial
 
     @property
@@ -214,7 +227,7 @@ class TransientReynolds:
             if floored:
                 coeffs, dH = self.floor.coefficients(theta)
             else:
-                coeffs = self._coefficients(theta)
+                coeffs = self._coefficients(theta, self.t_s + dt_s)
         except ValueError as exc:   # a gap <= 0 without a floor
             raise FilmStepFailed(str(exc), dt_s, theta) from None
         storage, c0 = self._storage(dt_s, coeffs.H_cv)
@@ -243,20 +256,23 @@ class TransientReynolds:
         self.info = TrialInfo(sol.iterations, fresh, sol.max_update, stalled, floored)
         return sol
 
-    def _coefficients(self, theta) -> FaceCoefficients:
-        """Face coefficients (with attitude derivatives) at ``theta``: exact, or the Taylor
-        expansion about the last exact ones when ``theta`` is that close (TAYLOR_LIMIT; the
-        CV gaps, linear in the attitude, are exact either way)."""
-        if self._exact is not None and self._exact[1].dtheta is not None and self._exact[1].strips is None:
-            theta0, c = self._exact
+    def _coefficients(self, theta, t_s: float) -> FaceCoefficients:
+        """Face coefficients (with attitude derivatives) at ``theta`` (and, over a zoned
+        disk, at time ``t_s``): exact, or the Taylor expansion about the last exact ones when
+        ``theta`` is that close (TAYLOR_LIMIT; the CV gaps, linear in the attitude, are exact
+        either way) -- at the same time for a zoned disk."""
+        t_key = t_s if self._timed else None
+        if (self._exact is not None and self._exact[1].dtheta is not None and self._exact[1].strips is None
+                and self._exact[2] == t_key):
+            theta0, c, _t = self._exact
             d = np.asarray(theta) - theta0
             g = self.setup.sampling.grid
             if (abs(d[0]) + abs(d[1]) * g.length_m + abs(d[2]) * g.width_m) < self.taylor_limit * self.setup.h_ref_m:
                 dF, dG, dkd = c.dtheta
                 H_cv = c.H_cv + (d @ self._dH).reshape(c.H_cv.shape)
                 return FaceCoefficients(c.F + d @ dF, c.G + d @ dG, c.kd + d @ dkd, H_cv, c.strips, c.dtheta)
-        c = face_coefficients(self.setup, *theta, derivatives=True)
-        self._exact = (np.asarray(theta, float), c)
+        c = face_coefficients(self.setup, *theta, derivatives=True, t_s=t_key)
+        self._exact = (np.asarray(theta, float), c, t_key)
         return c
 
     def _chord(self, coeffs, P, storage) -> ReynoldsSolution | None:
@@ -314,6 +330,7 @@ class TransientReynolds:
         tr = self._trial
         self._levels = [self._levels[-1], _Level(tr.solution.P, tr.coeffs.H_cv.ravel(), tr.dt_s)]
         self.theta = tr.theta
+        self.t_s += tr.dt_s
         self._trial = None
 
     def step(self, dt_s: float, theta) -> np.ndarray:
