@@ -9,9 +9,10 @@ from hdd_sim_ros.cli import opshock
 from hdd_sim_ros.cli import play
 from hdd_sim_ros.cli import run
 from hdd_sim_ros.cli import steady
+from hdd_sim_ros.cli import transition
 
 VERBS = {"run": run, "analyze": analyze, "play": play, "steady": steady, "dynamics": dynamics, "opshock": opshock,
-         "modes": modes}
+         "modes": modes, "transition": transition}
 
 
 def main(argv=None):
