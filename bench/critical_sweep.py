@@ -10,7 +10,10 @@ layout) through the sweep engine of ``hdd-sim critical`` (each probe its own poi
 of one probe: all 8 independent, so the workers never wait on each other). Every run of the
 sweep starts from an empty results store. Prints, per worker count: the wall time of the
 probes (cluster start-up apart), probes per hour, the mean probe's own wall time; then the
-speed-up of 2 workers over 1 (target >= 1.8 on 2 free cores, issue 11).
+speed-up of 2 workers over 1 (target >= 1.8 on 2 free cores, issue 11). Worker occupancy
+(the probes' own wall time over wall time x workers) tells the engine's share: near 1, the
+workers were never idle, and a speed-up below the worker count comes from the probes running
+slower side by side (cores shared with other work, memory bandwidth), not from the engine.
 """
 import argparse
 import json
@@ -59,7 +62,8 @@ def run_once(scenario, settle_ms, workers):
     outcomes = [p.records[-1]["outcome"] if p.records else "error" for p in points]
     return {"workers": workers, "probes": stats.run, "errors": stats.errors, "wall_s": stats.wall_s,
             "probes_per_hour": stats.probes_per_hour,
-            "mean_probe_s": sum(stats.probe_wall_s) / max(1, len(stats.probe_wall_s)), "outcomes": outcomes}
+            "mean_probe_s": sum(stats.probe_wall_s) / max(1, len(stats.probe_wall_s)), "outcomes": outcomes,
+            "occupancy": sum(stats.probe_wall_s) / (stats.wall_s * workers) if stats.wall_s else 0.0}
 
 
 def main(argv=None):
@@ -77,7 +81,8 @@ def main(argv=None):
         row = run_once(scenario, args.settle_ms, workers)
         rows.append(row)
         print(f"{workers} worker(s): {row['probes']} probes in {row['wall_s']:.1f} s, {row['probes_per_hour']:.0f} "
-              f"probes per hour, mean probe {row['mean_probe_s']:.1f} s, errors {row['errors']}; "
+              f"probes per hour, mean probe {row['mean_probe_s']:.1f} s, worker occupancy {row['occupancy']:.2f}, "
+              f"errors {row['errors']}; "
               f"outcomes {' '.join(row['outcomes'])}", flush=True)
     by = {r["workers"]: r for r in rows}
     if 1 in by and 2 in by:

@@ -278,3 +278,25 @@ def test_study_trends_are_judged_from_the_points():
     result = {"points": points, "tolerance_g": 25.0, "variants": ["I", "IV"]}
     judged = studies.trends(result, "models")
     assert judged and all(holds for _, holds in judged), judged
+
+
+def test_a_second_sweep_in_a_busy_folder_is_refused(tmp_path):
+    import fcntl
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / ".lock", "w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)   # as a running sweep holds it
+        proc = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "critical", str(LUMPED), "--out", str(out)],
+                              cwd=ROOT, env=cli_env(), capture_output=True, text=True, timeout=120,
+                              stdin=subprocess.DEVNULL)
+    assert proc.returncode == 2 and "another sweep is running" in proc.stderr, proc.stderr[-2000:]
+    assert not (out / "probes.jsonl").exists()
+
+
+def test_stale_run_folders_go_and_errored_ones_stay(tmp_path):
+    from hdd_sim_ros.sweep.probe import remove_stale_runs
+    for name in ("killed_in_flight", "errored"):
+        (tmp_path / "runs" / name / "bag").mkdir(parents=True)
+    removed = remove_stale_runs(tmp_path, [str(tmp_path / "runs" / "errored")])
+    assert [p.name for p in removed] == ["killed_in_flight"]
+    assert (tmp_path / "runs" / "errored").is_dir()

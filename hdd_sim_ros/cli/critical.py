@@ -21,8 +21,8 @@ of hdd_sim_ros/sweep/probe.py). ``--set`` applies to every variant; a variant's 
 Probes are tasks on dask.distributed: a local cluster with a worker process per core
 (``--workers N`` to choose), or the running scheduler at ``--scheduler``. Each runs in its own
 ROS namespace and ROS_DOMAIN_ID. Every finished probe is appended at once to
-``DIR/probes.jsonl`` (``--out``, default bags/critical_<scenario>); the same command again
-resumes from it and runs only the probes it lacks. A probe whose run crashes is reported
+``DIR/probes.jsonl`` (``--out``, default bags/critical_<scenario>; one sweep at a time in a
+folder); the same command again resumes from it and runs only the probes it lacks. A probe whose run crashes is reported
 with its log (``DIR/logs/``) and retried once; twice, and its point is reported as an error.
 Output: the table (or with ``--json`` one JSON object: points with critical_g, bracket_g,
 probes; counts), ``DIR/critical.json``, and with ``--plots`` ``critical_shock.png``
@@ -32,6 +32,7 @@ exit codes: 0 every point found; 1 some point ended in errors (named); 2 bad inp
 started); 130 interrupted (the store keeps every finished probe).
 """
 import argparse
+import fcntl
 import json
 import shlex
 import sys
@@ -43,7 +44,7 @@ from hdd_sim_ros.cli.arg_types import non_negative_float, positive_float, positi
 from hdd_sim_ros.sweep import (PROBE_KEYS, ResultStore, SearchOptions, SweepSettings, make_point, point_summary,
                                probe_duration_ms, probe_scenario, run_sweep, scenario_hash, table_lines,
                                write_critical_plot)
-from hdd_sim_ros.sweep.probe import SIGNS
+from hdd_sim_ros.sweep.probe import SIGNS, remove_stale_runs
 
 COUPLED_MODES = ("transient", "linear")
 
@@ -176,8 +177,19 @@ def main(args):
         print(f"hdd-sim critical: {exc}", file=sys.stderr)
         return 2
     out_dir = Path(args.out) if args.out else Path("bags") / f"critical_{Path(args.scenario).stem}"
-    out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        lock = open(out_dir / ".lock", "w")
+    except OSError as exc:
+        print(f"hdd-sim critical: --out {out_dir}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)   # released when this process ends, however
+    except OSError:
+        print(f"hdd-sim critical: --out {out_dir}: another sweep is running in this folder", file=sys.stderr)
+        return 2
     store = ResultStore(out_dir / "probes.jsonl")
+    remove_stale_runs(out_dir, [r.get("run_dir") for r in store.errors])
     points = build_points(args, variants)
     settings = SweepSettings(out_dir=str(out_dir.resolve()), layout=args.layout, retries=args.retries,
                              keep_bags=args.keep_bags)

@@ -32,8 +32,8 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["ProbeSpec", "run_probe", "probe_duration_ms", "probe_scenario", "PROBE_KEYS", "SIGNS",
-           "DEFAULT_SETTLE_MS", "DEFAULT_SETTLE_PULSES"]
+__all__ = ["ProbeSpec", "run_probe", "probe_duration_ms", "probe_scenario", "remove_stale_runs", "PROBE_KEYS",
+           "SIGNS", "DEFAULT_SETTLE_MS", "DEFAULT_SETTLE_PULSES"]
 
 SIGNS = ("positive", "negative")
 
@@ -184,3 +184,18 @@ def run_probe(spec: ProbeSpec) -> dict:
     else:
         record["run_dir"] = str(run_dir)
     return record
+
+
+def remove_stale_runs(out_dir, keep=()) -> list:
+    """Delete the run folders under ``out_dir/runs`` that no error record keeps (``keep``: their
+    ``run_dir`` paths): what probes in flight left when their sweep was killed. Call it only
+    while holding the folder (no probe of another sweep running there). Returns the removed."""
+    runs = Path(out_dir) / "runs"
+    kept = {Path(k).resolve() for k in keep if k}
+    removed = []
+    if runs.is_dir():
+        for child in sorted(runs.iterdir()):
+            if child.is_dir() and child.resolve() not in kept:
+                shutil.rmtree(child, ignore_errors=True)
+                removed.append(child)
+    return removed
