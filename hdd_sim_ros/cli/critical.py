@@ -197,7 +197,11 @@ def main(args):
     wall0 = time.monotonic()
     client = None
     try:
-        client = _open_client(args)
+        try:
+            client = _open_client(args)
+        except (OSError, ValueError) as exc:
+            print(f"hdd-sim critical: cannot start the dask cluster: {exc}", file=sys.stderr)
+            return 2
         workers = sum(client.nthreads().values())
         print(f"hdd-sim critical: dask cluster {client.scheduler.address}, {workers} worker threads", file=sys.stderr)
         stats = run_sweep(client, points, store, settings)

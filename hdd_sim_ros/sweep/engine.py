@@ -16,6 +16,7 @@
 """
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import os
 import sys
@@ -166,7 +167,6 @@ def run_sweep(client, points, store: ResultStore, settings: SweepSettings, probe
             return
 
     def submit(point, spec):
-        import dataclasses
         spec = dataclasses.replace(spec, domain_id=domains.take())
         future = client.submit(probe, spec, key=f"probe-{spec.name}", pure=False)
         in_flight[future] = (point, spec)
