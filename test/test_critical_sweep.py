@@ -231,19 +231,23 @@ def _free_port():
     (["--set", "air_bearing_solver.mode=steady"], "air_bearing_solver.mode"),
     (["--compare", "nolabel"], "--compare"),
 ])
-def test_bad_input_is_one_line_naming_it_exit_2_nothing_started(tmp_path, args, named):
+def test_bad_input_is_one_line_naming_it_exit_2_nothing_started(tmp_path, capsys, args, named):
+    """In process (``hdd-sim critical`` is main(argv)): argparse's own errors exit 2 too."""
+    from hdd_sim_ros.cli.main import main
     port = _free_port()
     args = [a.format(port=port) for a in args]
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "critical", str(LUMPED), "--out", str(out),
-                           *args], cwd=ROOT, env=cli_env(), capture_output=True, text=True,
-                          timeout=120, stdin=subprocess.DEVNULL)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert proc.returncode == 2, proc.stderr[-2000:]
-    assert named.format(port=port) in proc.stderr and "Traceback" not in proc.stderr
-    assert len([line for line in lines if "error" in line or "hdd-sim critical:" in line]) == 1, proc.stderr
+    try:
+        code = main(["critical", str(LUMPED), "--out", str(out), *args])
+    except SystemExit as exc:   # argparse
+        code = exc.code
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert code == 2, err[-2000:]
+    assert named.format(port=port) in err and "Traceback" not in err
+    assert len([line for line in lines if "error" in line or "hdd-sim critical:" in line]) == 1, err
     assert not out.exists()   # nothing started: not even the output folder
-    assert "dask cluster" not in proc.stderr
+    assert "dask cluster" not in err
 
 
 def _studies():
