@@ -14,6 +14,8 @@ PLOT_NAME = "critical_shock.png"
 
 
 def _critical_text(p: dict) -> str:
+    if p["status"] == "ok" and p["critical_g"] == 0.0:
+        return f"< {p['bracket_g'][1]:.1f}"   # failed at every amplitude probed
     if p["status"] == "ok":
         return f"{p['critical_g']:.1f}"
     if p["status"] == "above_range":
