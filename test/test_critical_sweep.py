@@ -231,19 +231,23 @@ def _free_port():
     (["--set", "air_bearing_solver.mode=steady"], "air_bearing_solver.mode"),
     (["--compare", "nolabel"], "--compare"),
 ])
-def test_bad_input_is_one_line_naming_it_exit_2_nothing_started(tmp_path, args, named):
+def test_bad_input_is_one_line_naming_it_exit_2_nothing_started(tmp_path, capsys, args, named):
+    """In process (``hdd-sim critical`` is main(argv)): argparse's own errors exit 2 too."""
+    from hdd_sim_ros.cli.main import main
     port = _free_port()
     args = [a.format(port=port) for a in args]
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "critical", str(LUMPED), "--out", str(out),
-                           *args], cwd=ROOT, env=cli_env(), capture_output=True, text=True,
-                          timeout=120, stdin=subprocess.DEVNULL)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert proc.returncode == 2, proc.stderr[-2000:]
-    assert named.format(port=port) in proc.stderr and "Traceback" not in proc.stderr
-    assert len([line for line in lines if "error" in line or "hdd-sim critical:" in line]) == 1, proc.stderr
+    try:
+        code = main(["critical", str(LUMPED), "--out", str(out), *args])
+    except SystemExit as exc:   # argparse
+        code = exc.code
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert code == 2, err[-2000:]
+    assert named.format(port=port) in err and "Traceback" not in err
+    assert len([line for line in lines if "error" in line or "hdd-sim critical:" in line]) == 1, err
     assert not out.exists()   # nothing started: not even the output folder
-    assert "dask cluster" not in proc.stderr
+    assert "dask cluster" not in err
 
 
 def _studies():
@@ -278,3 +282,25 @@ def test_study_trends_are_judged_from_the_points():
     result = {"points": points, "tolerance_g": 25.0, "variants": ["I", "IV"]}
     judged = studies.trends(result, "models")
     assert judged and all(holds for _, holds in judged), judged
+
+
+def test_a_second_sweep_in_a_busy_folder_is_refused(tmp_path):
+    import fcntl
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / ".lock", "w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)   # as a running sweep holds it
+        proc = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "critical", str(LUMPED), "--out", str(out)],
+                              cwd=ROOT, env=cli_env(), capture_output=True, text=True, timeout=120,
+                              stdin=subprocess.DEVNULL)
+    assert proc.returncode == 2 and "another sweep is running" in proc.stderr, proc.stderr[-2000:]
+    assert not (out / "probes.jsonl").exists()
+
+
+def test_stale_run_folders_go_and_errored_ones_stay(tmp_path):
+    from hdd_sim_ros.sweep.probe import remove_stale_runs
+    for name in ("killed_in_flight", "errored"):
+        (tmp_path / "runs" / name / "bag").mkdir(parents=True)
+    removed = remove_stale_runs(tmp_path, [str(tmp_path / "runs" / "errored")])
+    assert [p.name for p in removed] == ["killed_in_flight"]
+    assert (tmp_path / "runs" / "errored").is_dir()
