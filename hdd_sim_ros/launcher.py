@@ -146,6 +146,9 @@ def check(scenario):
                                 f"valid: {', '.join(PARTICIPANTS)}")
     components = {name: PARTICIPANTS[name](scn.section(scenario, name)) for name in cfg.participants}
     check_graph(components)
+    for component in components.values():
+        if hasattr(component, "check_clock"):   # rules between a section and the clock's
+            component.check_clock(cfg)
     from hdd_sim_ros.recorder import SCHEMA, parse_drop
     parse_drop(SCHEMA.parse(scn.section(scenario, RECORDER))["drop_for_test"])
     return dataclasses.replace(cfg, recorder=RECORDER), components

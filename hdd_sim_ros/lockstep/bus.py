@@ -54,11 +54,15 @@ class LocalBus:
         finally:
             self._dispatching = False
 
-    def subscribe(self, topic, msg_type, callback, external=False):
+    def subscribe(self, topic, msg_type, callback, external=False, with_sender=False):
         """``external`` streams (lab hardware) cannot reach an in-process bus; they are refused."""
         if external:
             raise ValueError(f"{topic}: live input from outside the run needs the 'processes' layout")
         self._subscribers[topic].append(callback)
+
+    def resolve(self, topic):
+        """Fully qualified name of ``topic`` in this bus's namespace."""
+        return resolve(self.namespace, topic)
 
     def spin(self, timeout_s):
         """Nothing to wait for: delivery already happened inside ``publish``."""

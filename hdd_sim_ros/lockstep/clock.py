@@ -261,16 +261,20 @@ class LockstepClock:
             for iteration in range(first, first + self.config.max_iterations):
                 self._announce(step, iteration, t_next, dt_ns, first_iteration=first)
                 keys = [(name, step, iteration) for name in names]
-                if not self._wait(lambda: all(k in self._reports for k in keys), self.config.step_timeout_s):
+
+                def failed():   # an error ends the wait: the failed one's peers may wait on it
+                    return [self._reports[k] for k in keys if k in self._reports
+                            and self._reports[k].status == proto.ERROR]
+                if not self._wait(lambda: all(k in self._reports for k in keys) or failed(),
+                                  self.config.step_timeout_s):
                     stalled = ", ".join(k[0] for k in keys if k not in self._reports)
                     raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): no report within "
                                     f"{self.config.step_timeout_s:g} s from: {stalled}", 4)
-                reports = [self._reports.pop(k) for k in keys]
-                errors = [r for r in reports if r.status == proto.ERROR]
+                errors = failed()
                 if errors:
-                    self._reports.update({(r.name, r.step, r.iteration): r for r in errors})
                     text = "; ".join(f"{r.name}: {r.message}" for r in errors)
                     raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): participant failed: {text}", 2)
+                reports = [self._reports.pop(k) for k in keys]
                 cut = [r.name for r in reports if r.status == proto.CUT]
                 if cut:
                     why = f"cut by {', '.join(cut)}"

@@ -28,6 +28,9 @@ LOCKSTEP_QOS = QoSProfile(
 )
 """Reliable, latched history: a peer that matches late still gets everything since start."""
 
+SENDER_POLL_S = 0.01
+"""A sender-aware subscription also takes on this timer what arrived after its wake-up."""
+
 GAP_SMOOTHING = 0.1
 """Weight of the newest wait in the running mean that decides whether polling pays."""
 
@@ -63,6 +66,23 @@ class RosBus:
         self._received = 0
         self._last_activity = 0.0
         self._gap_s = 0.0   # running mean of the wait from the last activity to a message
+        self._closers = []
+
+    def publishers(self, topic):
+        """``{publisher GID text: node}`` of every publisher on ``topic``, as discovery sees it."""
+        from hdd_sim_ros.lockstep.sender_aware import gid_text
+        return {gid_text(info.endpoint_gid): f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+                for info in self.node.get_publishers_info_by_topic(topic)}
+
+    def resolve(self, topic):
+        """Fully qualified name of ``topic`` in this node's namespace."""
+        return self.node.resolve_topic_name(topic)
+
+    def close(self):
+        """Release what is not the node's own (before the node is destroyed)."""
+        for close in self._closers:
+            close()
+        self._closers = []
 
     def publish(self, topic, msg):
         pub = self._publishers.get(topic)
@@ -76,8 +96,21 @@ class RosBus:
         if topic not in self._publishers:
             self._publishers[topic] = self.node.create_publisher(msg_type, topic, LOCKSTEP_QOS)
 
-    def subscribe(self, topic, msg_type, callback, external=False):
-        """``external``: a stream from outside the run (lab hardware), subscribed best-effort."""
+    def subscribe(self, topic, msg_type, callback, external=False, with_sender=False):
+        """``external``: a stream from outside the run (lab hardware), subscribed best-effort;
+        ``with_sender``: ``callback(msg, publisher_gid)`` (:mod:`.sender_aware`; the normal
+        subscription only wakes the node, a timer takes what comes after it)."""
+        if with_sender:
+            from hdd_sim_ros.lockstep.sender_aware import SenderAwareReader
+            reader = SenderAwareReader(self.node, msg_type, topic, SENSOR_QOS if external else LOCKSTEP_QOS)
+            self._closers.append(reader.close)
+
+            def deliver(_wake=None, tagged=callback):
+                for msg, gid in reader.take_all():
+                    tagged(msg, gid)
+            self.node.create_timer(SENDER_POLL_S, deliver)
+            callback, external = deliver, True
+
         def counted(msg):
             now = time.perf_counter()
             if self._last_activity:

@@ -4,6 +4,7 @@ import faulthandler
 import os
 import signal
 import sys
+import time
 
 import rclpy
 from rclpy.experimental import EventsExecutor
@@ -103,6 +104,7 @@ class NodeProcess:
         watchdog thread can end it."""
         faulthandler.dump_traceback_later(SHUTDOWN_WATCHDOG_S, exit=True)
         self.executor.shutdown(timeout_sec=0.1)
+        self.bus.close()
         self.node.destroy_node()
         rclpy.try_shutdown()
         faulthandler.cancel_dump_traceback_later()
@@ -131,6 +133,22 @@ def fail(name, message, code=2):
     return code
 
 
+FAILED_WAIT_S = 3.0
+"""A participant that failed stays up this long at most, until the clock announces the stop:
+the clock then has its error report, and the run ends with the participant's own reason
+rather than the launcher's "node exited"."""
+
+
+def _await_stop(proc):
+    from hdd_sim_ros.lockstep import protocol as proto
+    stopped = []
+    proc.bus.subscribe(proto.TICK_TOPIC, proto.Int64MultiArray,
+                       lambda msg: stopped.append(proto.decode_tick(msg).command == proto.CMD_STOP))
+    deadline = time.monotonic() + FAILED_WAIT_S
+    while not any(stopped) and not proc.stop and time.monotonic() < deadline:
+        proc.bus.spin(0.05)
+
+
 def run_participant(component_cls, argv=None):
     """main() of a lockstep participant node (shock generator, integrator, ramp monitor)."""
     from hdd_sim_ros.lockstep.participant import ParticipantRuntime
@@ -152,9 +170,14 @@ def run_participant(component_cls, argv=None):
             proc.bus.advertise(topic, msg_type)
         runtime = ParticipantRuntime(component, proc.bus)
         proc.node.create_timer(0.25, runtime.announce_ready)
+        poll_s = getattr(component, "poll_s", 0.0)
+        if poll_s:   # a component that waits on something outside the run (live input) polls
+            proc.node.create_timer(poll_s, lambda: (component.poll(), runtime.retry()))
         runtime.announce_ready()
         while not runtime.finished and not proc.stop:
             proc.bus.spin(0.1)
+        if runtime.failed:
+            _await_stop(proc)
         proc.flush()
         if runtime.failed:
             leave_failure(name, runtime.failure)

@@ -3,24 +3,24 @@
 Shapes by name (:data:`SHAPES`): ``half_sine`` and ``haversine`` (amplitude in G, pulse width
 and start delay in ms; a negative amplitude is a negative shock), ``tabulated`` (a CSV of
 time in s and acceleration in m/s^2 or G), and ``live``: samples of a lab accelerometer
-arriving as ``sensor_msgs/Imu`` on the topic the scenario names.
+arriving as ``sensor_msgs/Imu`` on the topic the scenario names (``live_topic``, relative
+to the run's namespace unless it starts with ``/``).
 
 Live samples (``linear_acceleration`` along ``live_axis``, times from ``header.stamp``) are
-checked before use (finite, within ``live_max_abs_g``, timestamps strictly increasing);
-rejected samples are reported on ``shock/diagnostics`` (diagnostic_msgs/DiagnosticArray) and
-never used. The first accepted sample is simulation time 0; a step at time t waits until a
-sample at or after t has arrived and uses the linear interpolation between the two
-bracketing samples (core/shock.py, LiveSampleBuffer). With no new sample for
-``live_timeout_s`` the run stops with an error naming this node.
+checked before use by :class:`~hdd_sim_ros.participants.live_input.LiveInput` (one
+publisher, valid stamps, finite values within ``live_max_abs_g``, stamps increasing and
+not far ahead, no gap wider than ``live_max_gap_s`` unless ``live_allow_gaps``); every
+rejection is reported on ``shock/diagnostics`` (diagnostic_msgs/DiagnosticArray) and no
+rejected sample is used. The first accepted sample is simulation time 0; a step at time t
+waits until a sample at or after t has arrived and uses the linear interpolation between
+the two bracketing samples (core/shock/live.py, LiveSampleBuffer). With no usable sample
+for ``live_timeout_s`` the run stops, naming the input.
 """
-import time
-
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import AccelStamped
-from sensor_msgs.msg import Imu
 
 from hdd_sim_ros.core import shock
 from hdd_sim_ros.lockstep.participant import Result
+from hdd_sim_ros.participants.live_input import LiveInput, check_step_timeout
 from hdd_sim_ros.lockstep.protocol import stamp
 from hdd_sim_ros.scenario import Field, Schema
 from hdd_sim_ros.units import S_PER_MS, g_to_m_s2, ns_to_s
@@ -34,10 +34,16 @@ SCHEMA = Schema("shock_generator", (
     Field("start_ms", "float", 0.0, minimum=0.0),
     Field("csv_path", "str", ""),
     Field("accel_unit", "str", "m/s^2", choices=shock.ACCEL_UNITS),
-    Field("live_topic", "str", "/accelerometer/imu"),
+    Field("live_topic", "str", "accelerometer/imu", doc="relative names are under the run's namespace"),
     Field("live_axis", "str", "z", choices=("x", "y", "z")),
     Field("live_max_abs_g", "float", 5000.0, minimum=0.0, exclusive_minimum=True),
-    Field("live_timeout_s", "float", 5.0, minimum=0.0, exclusive_minimum=True),
+    Field("live_timeout_s", "float", 2.0, minimum=0.0, exclusive_minimum=True,
+          doc="no usable sample for this long while a step waits stops the run"),
+    Field("live_max_ahead_s", "float", 1.0, minimum=0.0, exclusive_minimum=True,
+          doc="a stamp further ahead of the previous one (plus the wall time between them) is rejected"),
+    Field("live_max_gap_s", "float", 0.0, minimum=0.0,
+          doc="widest interval between samples that is not a gap; 0 = 1.5 x the stream's typical interval"),
+    Field("live_allow_gaps", "bool", False, doc="interpolate over gaps (reported) instead of stopping the run"),
 ))
 
 
@@ -65,46 +71,33 @@ class ShockParticipant:
     def __init__(self, params):
         self.cfg = SCHEMA.parse(params)
         self.pulse = make_pulse(self.cfg)
-        self.live = None
-        if self.pulse is None:
-            self.live = shock.LiveSampleBuffer(g_to_m_s2(self.cfg["live_max_abs_g"]))
+        self.live = LiveInput(self.cfg, self.name) if self.pulse is None else None
+        self.poll_s = self.live.poll_s if self.live is not None else 0.0
         self._trial = 0.0
         self._committed = 0.0
-        self._waiting_since = None
-        self._bus = None
 
     def attach(self, bus, retry):
         """Subscribe to the live accelerometer topic (live shape only)."""
-        self._bus = bus
         if self.live is not None:
-            def on_imu(msg):
-                t_s = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-                value = getattr(msg.linear_acceleration, self.cfg["live_axis"])
-                reason = self.live.add(t_s, value)
-                if reason is not None:
-                    self._diagnose(reason)
-                retry()
-            bus.subscribe(self.cfg["live_topic"], Imu, on_imu, external=True)
+            self.live.attach(bus, retry)
 
-    def _diagnose(self, reason):
-        status = DiagnosticStatus(level=DiagnosticStatus.WARN, name=self.name,
-                                  message=f"live sample rejected: {reason}")
-        self._bus.publish("shock/diagnostics", DiagnosticArray(status=[status]))
+    def poll(self):
+        """Called every ``poll_s`` by the node (live shape): the live topic's publishers."""
+        self.live.poll()
+
+    def check_clock(self, clock_cfg):
+        """Scenario rule between this section and the clock's (launcher.check)."""
+        if self.live is not None:
+            check_step_timeout(self.cfg["live_timeout_s"], clock_cfg.step_timeout_s)
 
     def compute(self, tick, inputs):
         t_s = ns_to_s(tick.t_ns)
         if self.live is None:
             value = float(self.pulse.acceleration_m_s2(t_s))
         else:
-            value = self.live.acceleration_at(t_s)
+            value = self.live.acceleration_at(t_s, tick.t_ns)
             if value is None:
-                now = time.monotonic()
-                self._waiting_since = self._waiting_since or now
-                if now - self._waiting_since > self.cfg["live_timeout_s"]:
-                    raise TimeoutError(f"no live accelerometer sample on {self.cfg['live_topic']} "
-                                       f"for {self.cfg['live_timeout_s']:g} s (needed t = {t_s:.6g} s)")
                 return None
-            self._waiting_since = None
         self._trial = value
         return Result((value,))
 

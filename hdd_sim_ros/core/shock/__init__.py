@@ -13,7 +13,10 @@ practice:
 * :class:`TabulatedProfile` -- a measured or designed history, interpolated
   piecewise-linearly (:func:`load_profile_csv` reads one from a CSV file);
 * :class:`LiveSampleBuffer` -- samples streamed from a lab accelerometer,
-  mapped onto simulation time as they arrive.
+  mapped onto simulation time as they arrive, with the stream's own checks: a stamp far
+  ahead is rejected without becoming the reference, a gap wider than a limit is a
+  :class:`LiveGap` and is not interpolated over unless allowed (:class:`LiveGapError`);
+  :func:`stamp_seconds` checks a (sec, nanosec) stamp.
 
 All quantities are SI: time in s, acceleration in m/s^2. Convert G at the edge
 with :func:`hdd_sim_ros.units.g_to_m_s2`. The sign convention is the one of the
@@ -48,7 +51,7 @@ Every pulse object is immutable and exposes the same two members (see
 0.0025
 """
 
-from hdd_sim_ros.core.shock.live import LiveSampleBuffer
+from hdd_sim_ros.core.shock.live import LiveGap, LiveGapError, LiveSampleBuffer, stamp_seconds
 from hdd_sim_ros.core.shock.profiles import ACCEL_UNITS, TabulatedProfile, load_profile_csv
 from hdd_sim_ros.core.shock.pulses import HalfSine, Haversine, Pulse
 
@@ -60,4 +63,7 @@ __all__ = [
     "load_profile_csv",
     "ACCEL_UNITS",
     "LiveSampleBuffer",
+    "LiveGap",
+    "LiveGapError",
+    "stamp_seconds",
 ]

@@ -1,21 +1,95 @@
-"""Live accelerometer samples mapped onto simulation time: :class:`LiveSampleBuffer`."""
+"""Live accelerometer samples mapped onto simulation time: :class:`LiveSampleBuffer`.
+
+Besides the per-sample checks (finite, in range, stamps increasing), the buffer guards the
+stream as a whole, so that one bad sample cannot poison the ones after it and missing
+samples are never interpolated over unnoticed:
+
+* a stamp far ahead of the stream (``max_ahead_s``) is rejected and does not become the
+  reference for later samples;
+* a gap between two accepted samples wider than ``max_gap_s`` is recorded as a
+  :class:`LiveGap`; unless ``allow_gaps``, asking for the acceleration inside it raises
+  :class:`LiveGapError` (the run stops there, every step before it being genuine).
+
+:func:`stamp_seconds` checks a ``builtin_interfaces/Time`` given as (sec, nanosec).
+"""
 from __future__ import annotations
 
 import bisect
 import math
+import statistics
+from collections import deque
+from dataclasses import dataclass
 
 import numpy as np
 
 from hdd_sim_ros.core.shock.checks import finite_float, start_time
 
-__all__ = ["LiveSampleBuffer"]
+__all__ = ["LiveSampleBuffer", "LiveGap", "LiveGapError", "stamp_seconds", "AUTO_GAP_FACTOR"]
+
+NS_PER_S = 1_000_000_000
+
+AUTO_GAP_FACTOR = 1.5
+"""With ``max_gap_s = 0`` a gap is an interval longer than this many times the stream's
+typical interval (the median of the last :data:`AUTO_GAP_WINDOW` intervals): one missing
+sample in a steady stream doubles an interval, so any dropped sample is seen."""
+
+GAP_EDGE_TOLERANCE = 1e-6
+"""A query this fraction of the interval after a sample counts as at the sample (the
+mapping ``start_s + (t_k - t_first)`` rounds at ~1e-13 s for stamps near 1e3 s)."""
+
+AUTO_GAP_WINDOW = 16
+AUTO_GAP_MIN_INTERVALS = 4
+"""Intervals seen before the automatic gap limit applies (the first ones set the rate)."""
 
 
+def stamp_seconds(sec, nanosec) -> float:
+    """Seconds of a ``builtin_interfaces/Time`` (``sec``, ``nanosec``).
+
+    Raises
+    ------
+    ValueError
+        If either part is not an integer or ``nanosec`` is outside [0, 1e9): such a stamp
+        is not a valid time (ROS keeps ``nanosec`` below one second), and reading it as
+        ``sec + nanosec * 1e-9`` would put the sample seconds away from where it belongs.
+
+    >>> stamp_seconds(1000, 500_000_000)
+    1000.5
+    >>> stamp_seconds(1000, 2_000_000_000)
+    Traceback (most recent call last):
+    ...
+    ValueError: header.stamp.nanosec = 2000000000 is not below 1e9 (not a valid builtin_interfaces/Time); sample ignored
+    """
+    for name, part in (("sec", sec), ("nanosec", nanosec)):
+        if isinstance(part, bool) or not isinstance(part, (int, np.integer)):
+            raise ValueError(f"header.stamp.{name} = {part!r} is not an integer; sample ignored")
+    if not 0 <= nanosec < NS_PER_S:
+        raise ValueError(f"header.stamp.nanosec = {nanosec} is not below 1e9 (not a valid "
+                         "builtin_interfaces/Time); sample ignored")
+    return int(sec) + int(nanosec) / NS_PER_S
 
 
-# --------------------------------------------------------------------------
-# live accelerometer samples
-# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LiveGap:
+    """Samples missing between two accepted ones: mapped simulation times (s) and stamps (s)."""
+
+    from_t_s: float
+    to_t_s: float
+    from_stamp_s: float
+    to_stamp_s: float
+    limit_s: float
+
+    @property
+    def width_s(self) -> float:
+        return self.to_stamp_s - self.from_stamp_s
+
+    def describe(self) -> str:
+        return (f"no sample between stamps {self.from_stamp_s!r} and {self.to_stamp_s!r} s: a gap of "
+                f"{self.width_s:.6g} s (limit {self.limit_s:.6g} s), simulation time "
+                f"{self.from_t_s:.9g} to {self.to_t_s:.9g} s")
+
+
+class LiveGapError(ValueError):
+    """The acceleration was asked for inside a gap of the live samples that is not allowed."""
 
 class LiveSampleBuffer:
     """Live accelerometer samples mapped onto simulation time.
@@ -56,6 +130,18 @@ class LiveSampleBuffer:
         Simulation time in s (>= 0) of the first accepted sample, default 0.
     max_samples : int, optional
         Maximum number of retained samples (>= 2), default 100000.
+    max_ahead_s : float or None, optional
+        A sample stamped more than this many seconds after the previous accepted one (plus
+        the wall time between their arrivals, when :meth:`add` is given ``received_s``) is
+        rejected as far ahead of the stream: a corrupted stamp or a clock jump. It does not
+        become the reference for later samples. None (default): no limit.
+    max_gap_s : float or None, optional
+        Accepted samples further apart than this (s) leave a :class:`LiveGap`; 0 means
+        :data:`AUTO_GAP_FACTOR` times the stream's typical interval. None (default): no
+        gap check.
+    allow_gaps : bool, optional
+        False (default): :meth:`acceleration_at` inside a gap raises :class:`LiveGapError`;
+        True: it interpolates across the gap (which is still recorded in :attr:`gaps`).
 
     Raises
     ------
@@ -70,7 +156,8 @@ class LiveSampleBuffer:
     """
 
     def __init__(self, max_abs_m_s2: float, start_s: float = 0.0,
-                 max_samples: int = 100000):
+                 max_samples: int = 100000, max_ahead_s: float | None = None,
+                 max_gap_s: float | None = None, allow_gaps: bool = False):
         owner = type(self).__name__
         limit = finite_float("max_abs_m_s2", max_abs_m_s2, owner)
         if limit <= 0.0:
@@ -87,6 +174,19 @@ class LiveSampleBuffer:
                 f"{owner}: max_samples must be >= 2 (interpolation needs two "
                 f"samples), got {max_samples}"
             )
+        for name, value in (("max_ahead_s", max_ahead_s), ("max_gap_s", max_gap_s)):
+            if value is not None and not finite_float(name, value, owner) >= 0.0:
+                raise ValueError(f"{owner}: {name} must be >= 0 s or None, got {value!r}")
+        self._max_ahead = None if max_ahead_s is None else float(max_ahead_s)
+        self._max_gap = None if max_gap_s is None else float(max_gap_s)
+        self._allow_gaps = bool(allow_gaps)
+        self._intervals: deque[float] = deque(maxlen=AUTO_GAP_WINDOW)
+        self._last_received: float | None = None
+        self.gaps: list[LiveGap] = []
+        """Gaps seen among the retained samples, oldest first (older ones are dropped with
+        the samples around them)."""
+        self.gaps_seen = 0
+        """Gaps seen since the start (never decreases)."""
         self._max_abs = limit
         self._start = start_time(start_s, owner)
         self._max_samples = int(max_samples)
@@ -122,7 +222,8 @@ class LiveSampleBuffer:
         """Number of retained samples."""
         return len(self._t) - self._head
 
-    def add(self, stamp_s: float, accel_m_s2: float) -> str | None:
+    def add(self, stamp_s: float, accel_m_s2: float,
+            received_s: float | None = None) -> str | None:
         """Offer one accelerometer sample.
 
         Parameters
@@ -131,6 +232,10 @@ class LiveSampleBuffer:
             Sample timestamp in s (any origin, e.g. the ROS header stamp).
         accel_m_s2 : float
             Measured base acceleration in m/s^2.
+        received_s : float, optional
+            When the sample arrived, on a monotonic clock in s: the stream may run ahead
+            of its previous accepted sample by the wall time in between (plus
+            ``max_ahead_s``), so a real pause of the stream is a gap, not a jump.
 
         Returns
         -------
@@ -138,8 +243,10 @@ class LiveSampleBuffer:
             None when the sample is accepted; otherwise a human-readable
             reason, and the sample is ignored. Reasons: a non-numeric or
             non-finite stamp or value, ``|accel_m_s2| > max_abs_m_s2``, a
-            stamp not strictly later than the previous accepted one, or a
-            full buffer.
+            stamp not strictly later than the previous accepted one, a stamp
+            far ahead of it (``max_ahead_s``), or a full buffer. An accepted
+            sample after a gap appends to :attr:`gaps` (and counts in
+            :attr:`gaps_seen`).
         """
         try:
             stamp = float(stamp_s)
@@ -165,6 +272,17 @@ class LiveSampleBuffer:
                 f"stamp {self._last_stamp!r} (duplicate or out-of-order "
                 "sample); sample ignored"
             )
+        if self._last_stamp is not None and self._max_ahead is not None:
+            wall = 0.0
+            if received_s is not None and self._last_received is not None:
+                wall = max(0.0, float(received_s) - self._last_received)
+            if stamp - self._last_stamp > self._max_ahead + wall:
+                return (
+                    f"stamp_s {stamp!r} is {stamp - self._last_stamp:.6g} s ahead of the "
+                    f"previous accepted stamp {self._last_stamp!r} (more than max_ahead_s = "
+                    f"{self._max_ahead:g} s plus {wall:.3g} s of wall time since it arrived): far "
+                    "ahead of the stream (corrupted stamp or clock jump?); sample ignored"
+                )
         if len(self) >= self._max_samples:
             lag = self._t[-1] - self._t[self._head]
             return (
@@ -175,10 +293,34 @@ class LiveSampleBuffer:
             )
         if self._first_stamp is None:
             self._first_stamp = stamp
+        t = self._start + (stamp - self._first_stamp)
+        if self._last_stamp is not None:
+            self._note_interval(stamp, t)
         self._last_stamp = stamp
-        self._t.append(self._start + (stamp - self._first_stamp))
+        if received_s is not None:
+            self._last_received = float(received_s)
+        self._t.append(t)
         self._a.append(accel)
         return None
+
+    def gap_limit_s(self) -> float | None:
+        """The widest interval that is not a gap now (s), or None when gaps are not checked
+        (or, in the automatic mode, the stream's rate is not known yet)."""
+        if self._max_gap is None:
+            return None
+        if self._max_gap > 0.0:
+            return self._max_gap
+        if len(self._intervals) < AUTO_GAP_MIN_INTERVALS:
+            return None
+        return AUTO_GAP_FACTOR * statistics.median(self._intervals)
+
+    def _note_interval(self, stamp: float, t: float) -> None:
+        interval = stamp - self._last_stamp
+        limit = self.gap_limit_s()
+        if limit is not None and interval > limit:
+            self.gaps.append(LiveGap(self._t[-1], t, self._last_stamp, stamp, limit))
+            self.gaps_seen += 1
+        self._intervals.append(interval)
 
     def acceleration_at(self, t_s: float) -> float | None:
         """Base acceleration in m/s^2 at simulation time ``t_s``.
@@ -198,6 +340,9 @@ class LiveSampleBuffer:
 
         Raises
         ------
+        LiveGapError
+            If ``t_s`` lies inside a gap of the samples and gaps are not
+            allowed.
         ValueError
             If ``t_s`` is not finite, or lies before the oldest retained
             sample because the samples around it were already discarded
@@ -222,14 +367,26 @@ class LiveSampleBuffer:
             value = self._a[i]
         else:
             t0, t1 = self._t[i], self._t[i + 1]
+            # at a sample up to the float mapping's rounding (stamps near 1e3..1e9 s): not in the gap
+            if not self._allow_gaps and t - t0 > GAP_EDGE_TOLERANCE * (t1 - t0):
+                self._refuse_gap(t0, t)
             a0, a1 = self._a[i], self._a[i + 1]
             value = a0 + (a1 - a0) * ((t - t0) / (t1 - t0))
         self._head = max(self._head, i)  # older samples are no longer needed
         self._compact()
         return float(value)
 
+    def _refuse_gap(self, t0: float, t: float) -> None:
+        for gap in self.gaps:
+            if gap.from_t_s == t0:
+                raise LiveGapError(
+                    f"live samples missing at simulation time t = {t!r} s: {gap.describe()}; "
+                    "not interpolated over (allow gaps to interpolate across them)")
+
     def _compact(self) -> None:
         if self._head and self._head * 2 >= len(self._t):
             del self._t[:self._head]
             del self._a[:self._head]
             self._head = 0
+            oldest = self._t[0]
+            self.gaps = [g for g in self.gaps if g.to_t_s > oldest]
