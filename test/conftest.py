@@ -6,6 +6,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+import dataclasses
 import itertools
 import os
 import subprocess
@@ -33,4 +34,31 @@ def run_cli():
     def run(args, timeout=120):
         return subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", *map(str, args)], cwd=ROOT,
                               env=cli_env(), capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+    return run
+
+
+@dataclasses.dataclass(frozen=True)
+class CliResult:
+    """What ``hdd-sim`` left: exit code and the text it printed."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+@pytest.fixture
+def cli_here(capsys):
+    """Run ``hdd-sim ARGS`` in this process (bad-input checks: no interpreter start per case).
+
+    An exception escaping the command fails the test, as a traceback would in a real run."""
+    from hdd_sim_ros.cli.main import main
+
+    def run(args):
+        capsys.readouterr()
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as exc:   # argparse refuses an argument with exit status 2
+            code = exc.code if isinstance(exc.code, int) else 1
+        out = capsys.readouterr()
+        return CliResult(code, out.out, out.err)
     return run

@@ -5,6 +5,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT, cli_env
 
 FEMTO = str(ROOT / "config/sliders/femto_multidepth.yaml")
@@ -32,9 +34,9 @@ def test_tap_test_reports_air_bearing_modes_and_writes_plots(tmp_path):
         assert (tmp_path / name).stat().st_size > 10_000
 
 
-def test_bad_arguments_are_named():
-    for args, text in [(["--grid", "3"], "--grid"), (["--dt-us", "-1"], "--dt-us"),
-                       (["--duration-us", "1"], "too short"), (["--set", "operating.rpm=-5"], "rpm")]:
-        run = _dynamics(FEMTO, *args)
-        assert run.returncode == 2, (args, run.stderr[-1000:])
-        assert text in run.stderr and "Traceback" not in run.stderr, (args, run.stderr[-1000:])
+@pytest.mark.parametrize("args, text", [(["--grid", "3"], "--grid"), (["--dt-us", "-1"], "--dt-us"),
+                                        (["--duration-us", "1"], "too short"), (["--set", "operating.rpm=-5"], "rpm")])
+def test_bad_arguments_are_named(cli_here, args, text):
+    run = cli_here(["dynamics", FEMTO, *args])
+    assert run.returncode == 2, (args, run.stderr[-1000:])
+    assert text in run.stderr, (args, run.stderr[-1000:])

@@ -50,8 +50,8 @@ def test_modes_json_has_the_documented_fields(run_cli):
                                 "density_kg_m3", "poisson", "rpm"}
 
 
-def test_modes_with_unknown_model_exits_2_listing_the_models(run_cli):
-    proc = run_cli(["modes", DRIVE, "--model", "nope"])
+def test_modes_with_unknown_model_exits_2_listing_the_models(cli_here):
+    proc = cli_here(["modes", DRIVE, "--model", "nope"])
     assert proc.returncode == 2
     assert "valid models: disk, disk_support, actuator, full" in proc.stderr
 

@@ -58,11 +58,11 @@ def test_cli_runs_the_coupled_graph_and_reports_the_interface(tmp_path):
     assert (tmp_path / "run" / "interface.png").stat().st_size > 10_000
 
 
-def test_bad_arguments_are_named():
-    for args, text in [(["--dt-us", "0"], "--dt-us"), (["--pulse-ms", "-1"], "--pulse-ms"),
-                       (["--grid", "4"], "--grid"), (["--drive-model", "V"], "--drive-model")]:
-        run = _opshock(*args)
-        assert run.returncode == 2 and text in run.stderr and "Traceback" not in run.stderr, run.stderr[-800:]
+@pytest.mark.parametrize("args, text", [(["--dt-us", "0"], "--dt-us"), (["--pulse-ms", "-1"], "--pulse-ms"),
+                                        (["--grid", "4"], "--grid"), (["--drive-model", "V"], "--drive-model")])
+def test_bad_arguments_are_named(cli_here, args, text):
+    run = cli_here(["opshock", FEMTO, "--grid", "17", *args])
+    assert run.returncode == 2 and text in run.stderr, run.stderr[-800:]
 
 
 def test_drive_gap_rows_give_the_published_disk_motion():
