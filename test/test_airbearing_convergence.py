@@ -24,6 +24,7 @@ from hdd_sim_ros.core.airbearing.reynolds.grid import graded_coords, make_grid
 from test_attitude import COND, GEO
 
 
+@pytest.mark.slow
 def test_flying_height_converges_with_consistent_observed_order():
     fh = []
     for n in (17, 33, 65):
@@ -70,6 +71,7 @@ def _observed_order(d1, d2, k=(1, 2, 3)):
     return 0.5 * (lo + hi)
 
 
+@pytest.mark.slow
 def test_adaptive_graded_family_converges_monotonically_with_positive_order():
     case = load_case(slider=FEMTO)
     fh = []

@@ -205,6 +205,7 @@ def test_histories_reproduce_the_written_series(run_bag):
                          "contact_force/bottom"}
 
 
+@pytest.mark.slow
 def test_write_plots_writes_one_nonempty_png_per_group(run_bag, summary, tmp_path):
     paths = write_plots(run_bag, tmp_path / "plots")
     assert [p.name for p in paths] == ["structure_displacement.png", "ramp.png",
@@ -214,6 +215,7 @@ def test_write_plots_writes_one_nonempty_png_per_group(run_bag, summary, tmp_pat
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
 
 
+@pytest.mark.slow
 def test_plots_accept_a_summary_or_histories_as_source(run_bag, summary, tmp_path):
     hist = histories(run_bag)
     assert set(load_summary_source(summary)) == set(hist)

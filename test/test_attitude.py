@@ -170,6 +170,7 @@ def test_disk_velocity_is_a_rigid_rotation_about_the_disk_centre():
     assert (float(Uc), float(Vc)) == pytest.approx((om * R * np.cos(sk), -om * R * np.sin(sk)))
 
 
+@pytest.mark.slow
 def test_newton_krylov_steps_reach_the_same_attitude_as_fresh_lu_steps(monkeypatch):
     """The coupled Newton's GMRES steps (preconditioned by a kept LU) are an accelerator
     only: with them disabled (every step on a fresh LU) the femto flies to the same

@@ -224,6 +224,7 @@ def kill(proc):
     assert proc.returncode == -signal.SIGKILL
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
 def test_sigkilled_writer_leaves_readable_bag_with_all_closed_splits(tmp_path, storage, caplog):
     path = tmp_path / "killed"
@@ -245,6 +246,7 @@ def test_sigkilled_writer_leaves_readable_bag_with_all_closed_splits(tmp_path, s
         assert sum(1 for _ in reader.messages()) == 20
 
 
+@pytest.mark.slow
 def test_writer_killed_at_a_random_moment_leaves_a_valid_prefix(tmp_path):
     path = tmp_path / "random"
     proc = start_writer(path, "mcap", split=7, n=-1)  # writes until killed

@@ -163,6 +163,7 @@ def test_window_is_capped_by_the_history_depth():
     assert dataclasses.replace(cfg, max_iterations=20).window_steps == 16
 
 
+@pytest.mark.slow
 def test_single_layout_run_has_every_step_in_its_bag(tmp_path):
     s = scn.apply_overrides(scn.load(SCENARIO), SHORT)
     result = launcher.run_single(s, tmp_path / "bag", "/complete")
@@ -170,6 +171,7 @@ def test_single_layout_run_has_every_step_in_its_bag(tmp_path):
     assert result.steps == 100 and result.bag_steps == 100 and result.recorded_step == 100
 
 
+@pytest.mark.slow
 def test_a_message_lost_by_the_writer_fails_the_run_naming_the_step(tmp_path):
     """The recorder acknowledges structure/displacement of step 37 but does not write it: the
     launcher's own count of the bag must catch it."""

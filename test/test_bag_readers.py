@@ -66,6 +66,7 @@ def _check_both_readers(bag):
     assert pos_rb == pos_mcap and len(pos_rb) == 51   # steps 0..50
 
 
+@pytest.mark.slow
 def test_single_layout_bag_reads_with_stock_rosbags_and_mcap(tmp_path):
     _check_both_readers(_run(tmp_path, "single"))
 

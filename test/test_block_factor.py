@@ -133,6 +133,7 @@ def _run(solver, M, C, K, full, n_steps, rng_seed, gold=False):
     return state, np.array(lams), ((u, v, a) if gold else None)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n,sparse_path", [(12, False), (60, True)], ids=["dense_n12", "sparse_n60"])
 def test_varying_methods_agree_with_each_other_and_the_dense_gold_over_500_steps(n, sparse_path, monkeypatch):
     if sparse_path:   # SuperLU factors, as for the full drive model (kept small: the gold solves are dense)

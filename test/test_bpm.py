@@ -37,6 +37,7 @@ def test_stripes_give_the_closed_forms():
     assert t22 == pytest.approx(np.mean(H), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_checkerboard_tends_to_the_geometric_mean():
     """Dykhne/Keller: sqrt(k1 k2) for a checkerboard; the error falls with the grid (the
     corners are singular: about n^-0.9) and is below 2 % at 128 x 128."""
@@ -125,6 +126,7 @@ def smooth():
     return _fly()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("height_nm, diameter_nm", [(1.0, 12.5), (1.0, 22.5), (2.0, 12.5)])
 def test_flying_height_loss_follows_knigge(smooth, height_nm, diameter_nm):
     """Reference eq. 5.23 (Knigge et al., the empirical relation the reference confirms for
@@ -137,6 +139,7 @@ def test_flying_height_loss_follows_knigge(smooth, height_nm, diameter_nm):
     assert (smooth.min_gap_m - r.min_gap_m) * 1e9 == pytest.approx(loss_nm, rel=0.02)
 
 
+@pytest.mark.slow
 def test_a_vanishing_pattern_is_a_mean_gap_shift():
     """As h_p -> 0 the islands only lower the mean disk surface by h_p * A_recess/A_total,
     and a uniformly lowered disk is the same bearing translated: the FH loss tends to
@@ -163,6 +166,7 @@ def test_pattern_yaml_is_checked_and_round_trips():
         {"height_nm": 2.0, "island_diameter_nm": 18.0, "pitch_nm": 25.0})
 
 
+@pytest.mark.slow
 def test_dynamics_over_a_pattern_is_refused_by_name():
     from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics
     case = load_case(FEMTO, overrides={"operating.disk_pattern": {"height_nm": 1.0, "island_diameter_nm": 18.0,

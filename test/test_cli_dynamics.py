@@ -17,6 +17,7 @@ def _dynamics(*args):
                           env=cli_env(), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
 
 
+@pytest.mark.slow
 def test_tap_test_reports_air_bearing_modes_and_writes_plots(tmp_path):
     run = _dynamics(FEMTO, "--grid", "17", "--duration-us", "30", "--modes", "2", "--json",
                     "--plots", str(tmp_path))

@@ -4,6 +4,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from conftest import ROOT, cli_env
 
 
@@ -13,6 +15,7 @@ def _node(module, env, *ros_args):
                             stdin=subprocess.DEVNULL)
 
 
+@pytest.mark.slow
 def test_start_times_out_naming_the_missing_participants():
     clock = _node("lockstep_clock", cli_env(), "-p", "participants:=[shock_generator, ghost]", "-p",
                   "duration_ms:=1.0", "-p", "start_timeout_s:=2.0", "-r", "__ns:=/lonely")
@@ -54,6 +57,7 @@ call("stop")
 '''
 
 
+@pytest.mark.slow
 def test_services_advance_step_by_step_then_stop():
     """autostart false: nothing moves until lockstep/advance; each call advances advance_steps."""
     env = cli_env()

@@ -4,6 +4,8 @@ not inflate it. In-process bus, one participant that is slow on its first step o
 import math
 import time
 
+import pytest
+
 from hdd_sim_ros.lockstep.bus import LocalBus
 from hdd_sim_ros.lockstep.clock import ClockConfig, LockstepClock
 from hdd_sim_ros.lockstep.participant import ParticipantRuntime, Result
@@ -23,6 +25,7 @@ class _SlowStart:
         return []
 
 
+@pytest.mark.slow
 def test_eta_leaves_out_the_first_step():
     bus = LocalBus()
     runtime = ParticipantRuntime(_SlowStart(), bus)

@@ -204,6 +204,7 @@ def _pico_cml(folder: Path, skew_deg: float) -> Path:
     return folder
 
 
+@pytest.mark.slow
 def test_positive_cml_skew_rolls_a_symmetric_slider_od_side_down(tmp_path):
     """Skew sign pinned (issue 12): CML's field V = -Omega (R sin s + xi) sends the air
     toward the ID (-y) at s > 0, so the ID side of a symmetric slider carries more pressure
@@ -234,6 +235,7 @@ def test_positive_cml_skew_rolls_a_symmetric_slider_od_side_down(tmp_path):
 CML_TFC3_769 = {"fh_nm": 7.045, "pitch_urad": 123.11, "roll_urad": -6.10}
 
 
+@pytest.mark.slow
 def test_tfc3_flies_at_cmls_attitude_on_the_accurate_family():
     """tfc3 imported as is and flown on the accurate family (pressure + geometry
     grading, tvd) at 385 x 385: FH within 1.5 % and pitch within 3 % of CML's 769-grid

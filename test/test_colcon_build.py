@@ -112,6 +112,7 @@ def workspace(tmp_path_factory):
     return Workspace(tmp_path_factory.mktemp("colcon") / "ws")
 
 
+@pytest.mark.slow
 def test_colcon_build_succeeds_and_installs_every_executable(workspace):
     workspace.require_build()
     missing = [name for name in EXECUTABLES if not (workspace.lib_dir / name).is_file()]
@@ -123,6 +124,7 @@ def test_colcon_build_succeeds_and_installs_every_executable(workspace):
     assert (workspace.prefix / "share" / PACKAGE / "package.xml").is_file()
 
 
+@pytest.mark.slow
 def test_installed_package_is_imported_from_the_install_space(workspace):
     workspace.require_build()
     proc = subprocess.run([sys.executable, "-c", f"import {PACKAGE}.core.integrate.newmark as m; print(m.__file__)"],
@@ -134,6 +136,7 @@ def test_installed_package_is_imported_from_the_install_space(workspace):
         f"{PACKAGE} was imported from {imported}, not from the install space {workspace.site_packages}")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", EXECUTABLES)
 def test_installed_executable_prints_usage_with_help(workspace, name):
     workspace.require_build()

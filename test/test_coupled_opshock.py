@@ -79,6 +79,7 @@ def _drive_scenario(coupled, stiffness):
     return out
 
 
+@pytest.mark.slow
 def test_linearized_film_over_the_coupling_reproduces_the_linear_stand_in(tmp_path):
     """Model I (disk), 400 G / 0.5 ms, 100 steps of 10 us: every published DOF within 1e-6
     of its peak (the stand-in is K_ab = -T^T R S T in the structure; the coupled run sends
@@ -115,6 +116,7 @@ def _steady_fh_at_load(case, theta_s, load_n, grid):
     return brentq(lambda fh: load(fh) - load_n, 0.5 * theta_s[0], 2.0 * theta_s[0], xtol=1e-15)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("amplitude_g", [200.0, -200.0])
 def test_slow_pulse_gives_the_steady_film_at_the_quasi_static_load(tmp_path, amplitude_g):
     """A 20 ms half-sine (the lumped drive's lowest mode is 1 kHz: quasi-static to ~1e-3),
@@ -143,6 +145,7 @@ def test_slow_pulse_gives_the_steady_film_at_the_quasi_static_load(tmp_path, amp
     assert change == pytest.approx(expected, rel=1e-2)
 
 
+@pytest.mark.slow
 def test_halving_the_coupling_tolerance_moves_the_minimum_clearance_by_under_0_01_nm(tmp_path):
     """1 ms of the lumped coupled op-shock (400 G / 0.5 ms) at the scenario's tolerance and
     at half of it."""
@@ -154,6 +157,7 @@ def test_halving_the_coupling_tolerance_moves_the_minimum_clearance_by_under_0_0
     assert abs(runs[0.002] - runs[0.001]) < 0.01 * M_PER_NM
 
 
+@pytest.mark.slow
 def test_processes_and_single_layouts_record_identical_coupled_histories(tmp_path):
     """The lumped coupled op-shock (33 x 33 film, ramps on) for 0.1 ms in both layouts: every
     recorded history bit for bit, and the coupling took the same iterations."""
@@ -194,6 +198,7 @@ def test_bad_coupling_settings_are_named_before_anything_runs(settings, named):
         launcher.check(scenario)
 
 
+@pytest.mark.slow
 def test_negative_long_pulse_failure_is_a_crush_and_ends_the_run(tmp_path):
     """Reference 3.3.2.2 (Fig. 3.15): under a strong negative 2 ms shock the film is compressed
     and stiff, its net force stays positive, and the slider is pushed onto the disk by the
@@ -214,6 +219,7 @@ def test_negative_long_pulse_failure_is_a_crush_and_ends_the_run(tmp_path):
     assert len(failures) == 1 and "crush" in failures[0].message
 
 
+@pytest.mark.slow
 def test_positive_short_pulse_failure_is_a_head_slap(tmp_path):
     """Reference 3.3.2.1 (Fig. 3.12): under a strong positive 0.5 ms shock the head stack pulls
     the slider away, the film expands and its net force goes negative (the film holds the

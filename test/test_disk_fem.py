@@ -47,6 +47,7 @@ def fem_lambda2():
             for ratio in (0.3, 0.5)}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [0, 1, 2, 3], ids=lambda n: f"n={n}")
 @pytest.mark.parametrize("ratio", [0.3, 0.5], ids=lambda r: f"b/a={r}")
 def test_stationary_plate_matches_exact_kirchhoff(fem_lambda2, ratio, n):
@@ -56,6 +57,7 @@ def test_stationary_plate_matches_exact_kirchhoff(fem_lambda2, ratio, n):
     assert fem_lambda2[ratio][(n, 0)] == pytest.approx(exact, rel=0.01)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n, table", [(0, 13.0), (1, 13.3), (2, 14.7), (3, 18.5)], ids=lambda v: str(v))
 def test_stationary_plate_matches_blevins_table(fem_lambda2, n, table):
     """Source: Blevins (1979), b/a = 0.5, nu = 0.3 (3 significant figures). Tolerance 1 %.
@@ -64,6 +66,7 @@ def test_stationary_plate_matches_blevins_table(fem_lambda2, n, table):
     assert frequency_parameters(0.5, n, NU)[0] == pytest.approx(table, rel=0.005)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [0, 1], ids=lambda n: f"n={n}")
 def test_one_nodal_circle_modes_match_exact_second_root(fem_lambda2, n):
     """Nodal-circle labelling and higher modes: (n, 1) against the second root of the exact
@@ -99,6 +102,7 @@ def test_radial_refinement_converges_with_fourth_order():
     assert _observed_order(1.0 / nr, err) > 3.3
 
 
+@pytest.mark.slow
 def test_angular_refinement_converges_with_fourth_order():
     """Same theory in theta, for the (3,0) mode on a fine radial mesh (n_radial = 12, whose own
     error is ~1e-5): n_theta = 12, 16, 24, 32; observed order > 3.3."""
@@ -143,6 +147,7 @@ def _first(modes, n, m, direction):
     return next(x.freq_hz for x in modes if (x.nodal_diameters, x.nodal_circles, x.direction) == (n, m, direction))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [1, 2, 3, 4], ids=lambda n: f"n={n}")
 @pytest.mark.parametrize("rpm", [5400.0, 15000.0], ids=lambda r: f"rpm={r:.0f}")
 def test_forward_backward_split_is_2n_times_spin_frequency(spinning_modes, rpm, n):
@@ -159,6 +164,7 @@ def test_forward_backward_split_is_2n_times_spin_frequency(spinning_modes, rpm, 
     assert 0.5 * (f_fwd + f_bwd) == pytest.approx(_first(rotating, n, 0, "standing"), rel=1e-3)
 
 
+@pytest.mark.slow
 def test_axisymmetric_mode_is_standing_and_unshifted(spinning_modes):
     """n = 0: no travelling wave, so the stationary and rotating-frame frequencies agree
     (eq. 2.1: w_theta = 0 removes both Omega terms). Tolerance 1e-6 relative."""
@@ -166,6 +172,7 @@ def test_axisymmetric_mode_is_standing_and_unshifted(spinning_modes):
     assert _first(stationary, 0, 0, "standing") == pytest.approx(_first(rotating, 0, 0, "standing"), rel=1e-6)
 
 
+@pytest.mark.slow
 def test_centrifugal_stiffening_follows_southwell():
     """Source: Southwell form f_r^2 = f0^2 + lambda f_rot^2. Rotating-frame frequencies at
     0..15000 rpm; a straight-line fit of f_r^2 against f_rot^2 must have R^2 > 0.9999,
@@ -286,6 +293,7 @@ def test_point_operator_reproduces_fields_in_the_element_space(small):
         point_operator(m, 2 * p.outer_radius_m, 0.0)
 
 
+@pytest.mark.slow
 def test_sparse_gyroscopic_solver_matches_dense_eigensolver(small):
     """Fast kernel against a dense gold: scipy.linalg.eig of the same first-order pencil.
     Tolerance 1e-8 relative on the 10 lowest frequencies."""
@@ -301,6 +309,7 @@ def test_sparse_gyroscopic_solver_matches_dense_eigensolver(small):
     assert omega == pytest.approx(gold, rel=1e-8)
 
 
+@pytest.mark.slow
 def test_thirty_production_modes_are_fast():
     """Issue requirement: first 30 modes of the production mesh (8 x 32) well under 10 s
     (about 0.5 s on the 2-core machine)."""

@@ -72,6 +72,7 @@ def test_cast_base_spindle_stiffness_at_least_1e6():
     assert ks >= 1.0e6
 
 
+@pytest.mark.slow
 def test_thrust_bearing_compression_matches_closed_form():
     """Hub minus housing axial displacement at the thrust plate = (rotating mass) a / k_axial
     (the thrust bearing carries the whole rotating part; 2 %)."""
@@ -83,6 +84,7 @@ def test_thrust_bearing_compression_matches_closed_form():
     assert gap == pytest.approx(-rotating * A / k, rel=0.02)
 
 
+@pytest.mark.slow
 def test_model_ii_static_disk_deflection_within_factor_4_of_model_i():
     """Disk w at the slider, model II / model I, between 1 + (a/omega_1^2)/|w_I| and 4: the base
     plate adds at least about its own umbrella-mode quasi-static deflection a/omega_1^2

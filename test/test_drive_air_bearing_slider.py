@@ -35,6 +35,7 @@ def _with_air_bearing(raw, section):
     return out
 
 
+@pytest.mark.slow
 def test_slider_gives_the_solver_stiffness_and_the_design_preload(raw, monkeypatch):
     monkeypatch.chdir(ROOT)
     cfg = resolve_air_bearing(load_drive_config(_with_air_bearing(raw, {"slider": SLIDER})))
@@ -52,6 +53,7 @@ def test_disabled_section_does_not_fly_the_design(raw):
     assert cfg.air_bearing is None
 
 
+@pytest.mark.slow
 def test_slider_replaces_numbers_already_in_the_section(raw, monkeypatch):
     """The default drive file has numbers; ``--set drive.air_bearing.slider=...`` must win."""
     monkeypatch.chdir(ROOT)

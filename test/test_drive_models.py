@@ -41,6 +41,7 @@ def disk_at_slider_history(drive, t_end_s=3e-3, dt_ns=10_000):
     return np.array(out)
 
 
+@pytest.mark.slow
 def test_fig_3_3_disk_response_at_slider_pairs_models_I_III_and_II_IV(coarse):
     """I == III (same disk BC, 1e-9 of the peak); II ~ IV (within 10 % of the peak); I vs II differ > 20 %."""
     config, cache = coarse
@@ -54,6 +55,7 @@ def test_fig_3_3_disk_response_at_slider_pairs_models_I_III_and_II_IV(coarse):
     assert w["disk"][np.argmax(np.abs(w["disk"]))] < 0
 
 
+@pytest.mark.slow
 def test_undamped_full_model_conserves_energy_with_average_acceleration(coarse):
     """Full model, no damping, no gyroscopic terms: total energy constant to 1e-9 over 300 steps.
 

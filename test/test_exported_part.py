@@ -36,6 +36,7 @@ def _frequencies(model):
     return np.sqrt(np.abs(w)) / (2 * np.pi)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["npz", "matrix_market"])
 def test_exported_haa_gives_the_same_model_as_the_parametric_one(tmp_path, raw, haa, fmt):
     if fmt == "npz":
@@ -58,6 +59,7 @@ def test_exported_haa_gives_the_same_model_as_the_parametric_one(tmp_path, raw, 
     assert "haa" in ROTATING_PARTS and haa.rotating
 
 
+@pytest.mark.slow
 def test_exported_part_missing_an_interface_dof_names_it(tmp_path, raw, haa):
     _export_npz(haa, tmp_path / "haa.npz")
     ifaces = _interfaces(haa)
@@ -67,6 +69,7 @@ def test_exported_part_missing_an_interface_dof_names_it(tmp_path, raw, haa):
         build_part(cfg, "haa")
 
 
+@pytest.mark.slow
 def test_exported_part_with_a_typo_lists_the_valid_keys(tmp_path, raw, haa):
     _export_npz(haa, tmp_path / "haa.npz")
     cfg = load_drive_config(dict(raw, haa={"exported": str(tmp_path / "haa.npz"), "interface": {}}))

@@ -136,6 +136,7 @@ def test_simply_supported_plate_higher_modes():
     assert np.allclose(f[1:4], np.pi**2 * np.array([5, 5, 8]), rtol=0.02)
 
 
+@pytest.mark.slow
 def test_cantilever_plate_matches_leissa():
     """CFFF square plate, nu = 0.3, 16 x 16 MITC4: five lowest lambda within 1 % of Leissa
     (1973) / NASA SP-160: 3.492, 8.525, 21.43, 27.33, 31.11; mesh self-convergence
@@ -150,6 +151,7 @@ def test_cantilever_plate_matches_leissa():
     assert np.log2(d1 / d2) >= 1.5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("membrane,rigid", [(False, 3), (True, 6)])
 def test_free_plate_has_only_rigid_modes_and_matches_leissa(membrane, rigid):
     """FFFF square plate, 12 x 12: exactly 3 (bending) or 6 (with membrane) zero modes -- no

@@ -224,6 +224,7 @@ def test_film_at_micrometre_gaps_matches_the_compressible_plane_slider(h_um):
     assert out.loads[0] / (air.ambient_pa * L_M * L_M) == pytest.approx(w_ref, rel=5e-3)
 
 
+@pytest.mark.slow
 def test_femto_pulled_to_5_um_and_back_in_one_run(femto17):
     """Femto, 17 x 17: from its flight to 5 um clearance (40 steps of 2 us, geometric),
     held there 20 steps of 20 us, back the same way and held 100 steps of 20 us (35 transit times L/U), all in one run of trials and

@@ -151,6 +151,7 @@ def test_bgk_reference_has_the_exact_free_molecular_limit():
     assert abs(poiseuille_flow_rate(D) - fm) < 0.01
 
 
+@pytest.mark.slow
 def test_bgk_reference_has_the_bgk_viscous_slip_coefficient():
     """For D -> inf, Q_p = D/6 + sigma_P + c/D with the BGK viscous-slip coefficient
     sigma_P = 1.01619 (Loyalka, Petrellis & Storvick, Phys. Fluids 18 (1975) 1094;
@@ -161,6 +162,7 @@ def test_bgk_reference_has_the_bgk_viscous_slip_coefficient():
     assert sigma == pytest.approx(1.01619, rel=1e-4)
 
 
+@pytest.mark.slow
 def test_bgk_reference_is_mesh_converged():
     """Refining the reference mesh (wall element 10x smaller, growth 1.12 instead of 1.25,
     interior elements <= 0.7 mean free paths) changes Q_p by < 2e-5 relative at D = 0.1, 10:

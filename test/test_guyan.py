@@ -52,6 +52,7 @@ def _plate_part(n=12):
     return b.build({"corner": [(f"p{ids[-1, -1]}", ("uz",))]}, False)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("part,n_masters", [("beam", 24), ("plate", 60)])
 def test_guyan_keeps_modes_below_cutoff(part, n_masters):
     """Every full-model mode below f_s1 / 4 is reproduced within 1 % (and from above: the
@@ -84,6 +85,7 @@ def test_guyan_is_exact_for_static_loads():
     assert abs(u_red / u_full - 1) < 1e-10
 
 
+@pytest.mark.slow
 def test_shah_raymund_beats_random_selection():
     """Plate part, 40 masters: the (sequential) Shah-Raymund choice gives a smaller worst relative
     error of the first 8 modes than each of 5 seeded random selections of the same size (rng
@@ -106,6 +108,7 @@ def test_shah_raymund_beats_random_selection():
         assert err_sr < worst(masters)
 
 
+@pytest.mark.slow
 def test_sequential_selection_at_least_as_good_as_one_pass():
     """The recomputing (sequential) criterion keeps the first 8 plate modes at least as well as the
     one-pass ranking (worst relative error, same 40 masters budget)."""

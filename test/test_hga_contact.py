@@ -122,6 +122,7 @@ def energy(solver, contact, state):
     return kin + pot + contact_energy(contact.params, contact.delta(state.u))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("k_limiter", [math.inf, 2e4])
 def test_limiter_stops_a_free_pair_with_momentum_kept_and_no_energy_gained(k_limiter):
     """Free pair (no springs to ground), load beam thrown off the slider at 2 m/s (the preload pair
@@ -151,6 +152,7 @@ def test_limiter_stops_a_free_pair_with_momentum_kept_and_no_energy_gained(k_lim
     assert np.all(np.diff(E) <= 1e-12 * E[0])
 
 
+@pytest.mark.slow
 def test_undamped_bouncing_on_dimple_and_limiter_never_gains_energy():
     """Tethered two-mass system, undamped, 2000 G step: the dimple opens and closes and the
     limiter (g0 = 5 um) engages repeatedly; the total energy in the frame of the constant load
@@ -212,6 +214,7 @@ def drive_runs():
     return {g: drive_run(g, HGA_ON) for g in (-400.0, -10.0)}
 
 
+@pytest.mark.slow
 def test_large_negative_shock_opens_the_dimple_and_engages_the_limiter(drive_runs):
     """-400 G, 0.5 ms: the disk pulls the slider (air bearing) away from the load beam faster
     than the 1.5 gf preload can follow: the dimple opens (N = 0) and the separation reaches the
@@ -221,6 +224,7 @@ def test_large_negative_shock_opens_the_dimple_and_engages_the_limiter(drive_run
     assert (d[:, 1] > 0).any() and d[:, 2].max() <= 50e-6 + 1e-12
 
 
+@pytest.mark.slow
 def test_small_shock_keeps_the_dimple_closed_near_the_preload(drive_runs):
     """-10 G: the dimple stays closed (N > 0 throughout) and N stays within 50 % of the 1.5 gf
     preload (the quasi-static change is of order m_lb a, ~0.1 mN per 10 G)."""
@@ -238,6 +242,7 @@ def test_air_bearing_stand_in_holds_the_slider_on_the_disk():
     assert np.abs(w - uz).max() < 0.01 * np.abs(w).max()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("extra", [{}, {"drive.dimple.contact": False, "drive.air_bearing.enabled": False}],
                          ids=["default", "sections_off"])
 def test_runs_without_the_hga_sections_are_unchanged(extra, tmp_path):

@@ -96,6 +96,7 @@ def test_gw_integral_is_zero_not_nan_over_deep_etches():
     assert np.all(np.isfinite(out)) and np.all(out[1:] == 0.0) and out[0] < 1e-300
 
 
+@pytest.mark.slow
 def test_tfc_design_flies_with_contact_and_intermolecular_forces():
     """The shipped TFC design with every interface force on converges to a finite balance
     (its recess reaches 2 um: the contact law must be 0 there, not NaN)."""

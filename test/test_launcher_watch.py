@@ -6,6 +6,8 @@ still flushing its publishers to a busy recorder.
 """
 import time
 
+import pytest
+
 from hdd_sim_ros import launcher
 
 
@@ -23,6 +25,7 @@ class FakeProc:
         return self.returncode
 
 
+@pytest.mark.slow
 def test_participant_that_stops_before_the_clock_is_not_a_failure():
     procs = {"shock_generator": FakeProc(0.0), launcher.CLOCK: FakeProc(1.0)}
     assert launcher._watch(procs) == ""

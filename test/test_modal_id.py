@@ -23,6 +23,7 @@ def _damped(t, f_hz, zeta, phase):
     return np.exp(-zeta * w * t) * np.cos(w * math.sqrt(1 - zeta**2) * t + phase)
 
 
+@pytest.mark.slow
 def test_known_damped_sinusoids_are_recovered():
     """Two modes (177 and 362 kHz, the reference's Fig. 6.12 pitch modes; zeta 2 % and 5 %)
     in two outputs: frequencies and damping to 1e-9, shapes to 1e-9."""
@@ -58,6 +59,7 @@ def _closed_form_root(m, k, terms=199):
     return lam
 
 
+@pytest.mark.slow
 def test_mass_on_squeeze_film_free_decay_gives_the_closed_form_root():
     """A tapped plate (m = 1 g, k = 2e5 N/m, 33 x 33, 60 steps per period, 6 periods):
     the identified dominant mode's frequency within 0.5 % and damping ratio within 3 % of

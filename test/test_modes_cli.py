@@ -21,12 +21,14 @@ def disk_modes_result():
     return run_modes(DRIVE, "disk", count=12)
 
 
+@pytest.mark.slow
 def test_disk_speed_from_the_table_split_is_the_default_rpm(disk_modes_result):
     """rpm = 60 (f_fwd - f_bwd) / (2 n) from Table 3.1 for n = 1 and 2, within 0.5 % (the tuned 10 764 rpm includes centrifugal stiffening)."""
     for n, (fwd, bwd) in TABLE_3_1_SPLIT.items():
         assert disk_modes_result["disk"]["rpm"] == pytest.approx(60 * (fwd - bwd) / (2 * n), rel=5e-3)
 
 
+@pytest.mark.slow
 def test_forward_backward_split_of_the_model_is_2_n_f_rot(disk_modes_result):
     """Model I disk pairs (0,n): f_fwd - f_bwd = 2 n f_rot within 3 % (the FE gyroscopic term)."""
     f_rot = disk_modes_result["disk"]["rpm"] / 60
@@ -40,6 +42,7 @@ def test_forward_backward_split_of_the_model_is_2_n_f_rot(disk_modes_result):
         assert fwd[0] - bwd[0] == pytest.approx(2 * n * f_rot, rel=0.03)
 
 
+@pytest.mark.slow
 def test_modes_json_has_the_documented_fields(run_cli):
     proc = run_cli(["modes", DRIVE, "--model", "disk", "--json", "--count", "5"])
     assert proc.returncode == 0, proc.stderr
@@ -60,6 +63,7 @@ TABLE_3_1_DISK = {(0, "standing"): 1043.0, (1, "forward"): 1210.0, (1, "backward
                   (2, "forward"): 1604.0, (2, "backward"): 885.0}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("key", list(TABLE_3_1_DISK), ids=lambda k: f"n{k[0]}-{k[1]}")
 def test_default_drive_disk_matches_table_3_1(key):
     """The default drive's disk (clamped at its inner radius, as in Table 3.1's disk column)

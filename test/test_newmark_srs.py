@@ -74,6 +74,7 @@ def simulate_peak_relative_displacement(fn_times_t: float):
     return peak, fn_hz, width_s
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fn_times_t", [0.1, 0.2, 0.5, 0.8, 1.0, 2.0, 3.0, 5.0],
                          ids=lambda x: f"fnT={x}")
 def test_newmark_peak_relative_displacement_matches_closed_form_half_sine_srs(fn_times_t):

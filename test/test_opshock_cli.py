@@ -45,6 +45,7 @@ def _opshock(*args):
                           stdin=subprocess.DEVNULL)
 
 
+@pytest.mark.slow
 def test_cli_runs_the_coupled_graph_and_reports_the_interface(tmp_path):
     """A short negative shock on the lumped drive: the run's JSON carries the interface summary
     (the clearance closes under a negative shock), and the plots include interface.png."""

@@ -80,6 +80,7 @@ def test_part_matrices_symmetric_and_interfaces_promised(name):
     assert c.rotating == (name in ("hub", "sleeve", "haa"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(FREE_PARTS))
 def test_free_part_has_six_rigid_body_modes(name):
     """K r = 0 (1e-9 relative) for the 6 rigid-body vectors, and exactly 6 frequencies below
@@ -92,6 +93,7 @@ def test_free_part_has_six_rigid_body_modes(name):
     assert np.all(np.abs(f[:6]) < 0.01 * f[6])
 
 
+@pytest.mark.slow
 def test_base_plate_is_positive_definite_on_its_screws():
     """Held at its screw points the plate has no rigid-body mode: K is positive definite
     (Cholesky succeeds). Its mode shapes (umbrella, bending, twisting of Table 3.1) are
@@ -140,6 +142,7 @@ def test_rigid_translation_mass_equals_hand_computed_mass():
             assert abs(_rigid_mass(c, axis) / expect[name] - 1) < 1e-9, (name, axis)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name,n_masters", [("hub", 30), ("housing", 36), ("shaft", 48), ("sleeve", 48),
                                             ("haa", 60), ("base", 60)])
 def test_reduced_part_keeps_low_modes(name, n_masters):

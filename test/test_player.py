@@ -2,6 +2,8 @@
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT, cli_env
 from hdd_sim_ros import launcher
 from hdd_sim_ros import scenario as scn
@@ -26,6 +28,7 @@ print(got["state"], got["clock"], flush=True)
 '''
 
 
+@pytest.mark.slow
 def test_player_republishes_every_recorded_message(tmp_path):
     s = scn.apply_overrides(scn.load(ROOT / "config/scenarios/default_shock.yaml"), ["lockstep_clock.duration_ms=0.05"])
     assert launcher.run_single(s, tmp_path / "bag", "/play").ok

@@ -182,6 +182,7 @@ def energy_residuals(solver, recs, which, d_or_c, impulsive, Mr):
     return np.array(out), np.array(contact_work)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", CONTACT_SCHEMES)
 def test_deformable_ramp_moves_and_discrete_energy_balance_is_exact(scheme):
     model, solver, d, Mr = lumped_setup()
@@ -212,6 +213,7 @@ def test_deformable_ramp_moves_and_discrete_energy_balance_is_exact(scheme):
         assert pair.max() > 0.0
 
 
+@pytest.mark.slow
 def test_reference_scheme_gains_energy_against_a_light_deformable_ramp_impulse_scheme_does_not():
     # documents the finding reported in hdd_sim_ros.core.contact.ramp ("Contact time discretisation")
     # (max total energy over 1.5 ms of a +400 G, 2 ms shock against the default 2 mg / 20 kHz top ramp)
@@ -233,6 +235,7 @@ def combined(model, ramp):
     return blk(model.M, ramp.M), blk(model.C, ramp.C), blk(model.K, ramp.K), np.concatenate([model.r, ramp.r])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", CONTACT_SCHEMES)
 @pytest.mark.parametrize("which", ["first_contact_step", "last_contact_step"])
 def test_two_pass_distributed_step_equals_monolithic_constrained_step(scheme, which):
@@ -273,6 +276,7 @@ def test_two_pass_distributed_step_equals_monolithic_constrained_step(scheme, wh
 
 
 # --------------------------------------------------- (d) top and bottom ramps
+@pytest.mark.slow
 @pytest.mark.parametrize("amplitude_g,engaged", [(400.0, "top"), (-400.0, "bottom")],
                          ids=["positive_shock_top", "negative_shock_bottom"])
 @pytest.mark.parametrize("scheme,model_name", [("impulse", "deformable"), ("impulse", "rigid"),

@@ -170,6 +170,7 @@ def _taper_flat_load(n):
     return np.sum((P - 1) * PA * g.cv_area_m2())
 
 
+@pytest.mark.slow
 def test_taper_flat_load_converges_at_second_order():
     """2-D taper-flat slider (taper end at x = 0.15 L inside a cell): the load on grids
     33, 65, 129 converges; the observed order log2(d1/d2) of successive differences is

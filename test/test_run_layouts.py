@@ -29,6 +29,7 @@ def runs(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_run_json_has_the_promised_keys(runs):
     for result in runs.values():
         assert {"steps", "sim_time_s", "wall_time_s", "bag", "peaks"} <= set(result)
@@ -37,6 +38,7 @@ def test_run_json_has_the_promised_keys(runs):
         assert set(result["peaks"]) >= {"disk_at_slider", "disk_at_ramp", "arm_tip", "slider"}
 
 
+@pytest.mark.slow
 def test_processes_and_single_layouts_record_identical_histories(runs):
     single, processes = histories(runs["single"]["bag"]), histories(runs["processes"]["bag"])
     assert set(single) == set(processes)
@@ -46,6 +48,7 @@ def test_processes_and_single_layouts_record_identical_histories(runs):
     assert runs["single"]["peaks"] == runs["processes"]["peaks"]
 
 
+@pytest.mark.slow
 def test_rigid_ramp_holds_the_disk_within_the_gap(runs):
     """Rigid top ramp (slider side, -z): w_disk >= -g0 at every step, and contact did happen."""
     h = histories(runs["single"]["bag"])
@@ -56,6 +59,7 @@ def test_rigid_ramp_holds_the_disk_within_the_gap(runs):
     assert summary["iterations"]["max"] == 2  # two-pass scheme of Fig. 4.4 on contact steps
 
 
+@pytest.mark.slow
 def test_participant_can_ask_the_clock_for_a_smaller_dt(tmp_path):
     """Near contact the ramp monitor asks for dt/10 (dissertation section 2.5); the clock obeys."""
     from hdd_sim_ros import launcher

@@ -25,6 +25,7 @@ def _sdof_scenario(tmp_path, pulse_width_ms, extra=()):
     return scn.apply_overrides(base, extra)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fn_t", [0.2, 0.5, 1.0, 3.0])
 def test_exported_sdof_model_matches_closed_form_srs(tmp_path, fn_t):
     """Peak |u| within 0.5 % of the closed-form half-sine maximax (Harris' Shock and Vibration
@@ -37,6 +38,7 @@ def test_exported_sdof_model_matches_closed_form_srs(tmp_path, fn_t):
     assert np.max(np.abs(u)) == pytest.approx(expected, rel=5e-3)
 
 
+@pytest.mark.slow
 def test_tabulated_csv_shock_equals_the_same_half_sine(tmp_path):
     """A CSV sampled from the half-sine (every 1 us, in G) drives the same response to 1e-6."""
     t = np.arange(0, 0.5e-3 + 1e-9, 1e-6)
@@ -54,6 +56,7 @@ def test_tabulated_csv_shock_equals_the_same_half_sine(tmp_path):
     np.testing.assert_allclose(u_tab, u_ref, rtol=0, atol=1e-6 * np.max(np.abs(u_ref)))
 
 
+@pytest.mark.slow
 def test_deformable_ramp_moves_and_caps_the_disk(tmp_path):
     """Deformable top ramp: it is pushed back (w_top < 0) and the disk passes -g0 only by w_top."""
     s = scn.apply_overrides(scn.load(launcher.Path(__file__).parents[1] / "config/scenarios/default_shock.yaml"), [

@@ -44,6 +44,7 @@ def _plate_receptance(w, m=1e-3, k=2e4, f0=1e-5, nx=33, per_period=60, periods=4
     return complex(a, b), f0 / (k - m * w**2 - film), dyn
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("w", [3000.0, 6000.0], ids=["below-resonance", "above-resonance"])
 def test_mass_on_squeeze_film_matches_closed_form_receptance(w):
     """Forced plate (33 x 33, 60 steps per period, 4 periods): the complex amplitude of the

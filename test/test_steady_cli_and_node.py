@@ -30,6 +30,7 @@ def cli_result():
     return json.loads(proc.stdout.splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_steady_json_has_the_promised_keys(cli_result):
     assert JSON_KEYS <= set(cli_result)
     assert cli_result["grid"] == {"nx": 49, "ny": 49}
@@ -39,6 +40,7 @@ def test_steady_json_has_the_promised_keys(cli_result):
     assert cli_result["positive_force_gf"] + cli_result["negative_force_gf"] == pytest.approx(1.5, rel=1e-3)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("layout", ["single", "processes"])
 def test_node_records_the_same_attitude_as_the_cli(tmp_path, cli_result, layout):
     sets = [a for kv in COARSE for a in ("--set", f"air_bearing_solver.set.{kv}")]
@@ -62,6 +64,7 @@ def test_node_records_the_same_attitude_as_the_cli(tmp_path, cli_result, layout)
     assert got["pressure"].max() > 101325.0  # super-ambient pads (absolute pressure, Pa)
 
 
+@pytest.mark.slow
 def test_cml_tfc3_imports_and_flies(capsys):
     """The real CML design config/cml_cases/tfc3 (from shared/reference/cml_cases) flies (coarse grid here)."""
     proc = _steady("--cml", ROOT / "config" / "cml_cases" / "tfc3",
@@ -90,6 +93,7 @@ def test_bad_input_names_the_problem(cli_here, args, expect):
     assert expect in proc.stderr, proc.stderr
 
 
+@pytest.mark.slow
 def test_accurate_solver_options_reach_the_solver():
     """solver.scheme = tvd and solver.grid = adaptive (the shipped femto's settings) fly it
     (65 x 65 here) and still balance the 1.5 gf preload; the FH differs from the power-law

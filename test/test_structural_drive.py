@@ -62,6 +62,7 @@ def responses(cache_dir):
     return {model: drive_history(component(model, cache_dir)) for model in MODELS}
 
 
+@pytest.mark.slow
 def test_fig_3_3_models_I_III_share_the_disk_response_and_II_IV_nearly(responses):
     w = {m: r[:, drive_plant.OUTPUT_NAMES.index("disk_at_slider_w")] for m, r in responses.items()}
     peak = np.abs(w["disk"]).max()
@@ -71,6 +72,7 @@ def test_fig_3_3_models_I_III_share_the_disk_response_and_II_IV_nearly(responses
     assert np.abs(w["disk"] - w["disk_support"]).max() > 0.20 * peak
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", MODELS)
 def test_positive_shock_moves_the_disk_toward_the_slider(responses, model):
     """Section 3.2: the disk's largest excursion under a positive shock is toward the slider (-z)."""
@@ -78,6 +80,7 @@ def test_positive_shock_moves_the_disk_toward_the_slider(responses, model):
     assert w[np.argmax(np.abs(w))] < 0
 
 
+@pytest.mark.slow
 def test_suspension_changes_the_slider_motion_not_the_disk_motion(responses):
     """Section 3.3.1 / Fig. 3.4: I and III differ in the slider's response (pivot on the base
     plate in III) although their disk responses are equal; more than 1 % of the peak."""
@@ -94,6 +97,7 @@ def test_constructing_does_not_build_and_publishes_rest(cache_dir, monkeypatch):
     assert list(msg.position) == [0.0] * 7
 
 
+@pytest.mark.slow
 def test_cached_model_is_loaded_and_gives_identical_steps(cache_dir, responses, monkeypatch):
     """A second construction in a fresh process state loads the cache file: bit-identical history."""
     monkeypatch.setattr(drive_plant, "_assemble_plant", lambda spec: pytest.fail("rebuilt despite the cache"))
@@ -116,6 +120,7 @@ def _coarse_scenario(cache_dir, extra=()):
         f"structural_integrator.drive_cache_dir={cache_dir}", *sets, *extra])
 
 
+@pytest.mark.slow
 def test_launcher_run_records_the_seven_outputs(tmp_path, cache_dir, responses):
     """Through launcher.run_single and the bag: the histories equal the direct component steps."""
     result = launcher.run_single(_coarse_scenario(cache_dir), tmp_path / "bag", "/drive_run")
@@ -168,6 +173,7 @@ def test_bad_drive_model_on_the_command_line_is_a_clean_error(cli_here, tmp_path
     assert "structural_integrator.drive_model" in proc.stderr and "disk_support" in proc.stderr
 
 
+@pytest.mark.slow
 def test_processes_and_single_layouts_record_identical_drive_histories(run_cli, tmp_path, cache_dir):
     """DESIGN.md invariant (same scenario, same numbers whatever the layout), with the ramp
     coupled so the contact data crosses processes: every history equal bit for bit."""
@@ -190,6 +196,7 @@ def test_processes_and_single_layouts_record_identical_drive_histories(run_cli, 
         np.testing.assert_array_equal(single[key][1], processes[key][1], err_msg=key)
 
 
+@pytest.mark.slow
 def test_fig3_3_example_runs_the_four_models_and_writes_both_figures(tmp_path, cache_dir):
     """examples/fig3_3_models.py, small: four launcher runs, I == III at the slider, two PNGs."""
     import importlib.util

@@ -100,6 +100,7 @@ def test_incompressible_square_plate_value():
     assert _incompressible_plate_load(50.0) == pytest.approx(1 - 0.630 / 50.0, abs=1e-4)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("s", [1.0, 10.0, 50.0], ids=lambda s: f"sigma={s:g}")
 def test_vibrating_plate_matches_closed_form_squeeze_film(s):
     """Spring and damping of a vibrating square plate (41 x 41, BDF2 with 80 steps per
