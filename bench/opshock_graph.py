@@ -81,7 +81,7 @@ def main():
             return 1
         out = json.loads(proc.stdout.strip().splitlines()[-1])
         per_step = {}
-        for topic, _, _, msg in read_messages(bag / "bag", [t for t in _topics(bag / "bag") if t.endswith("lockstep/tick")]):
+        for _topic, _, _, msg in read_messages(bag / "bag", [t for t in _topics(bag / "bag") if t.endswith("lockstep/tick")]):
             step, iteration = int(msg.data[0]), int(msg.data[1])
             per_step[step] = max(per_step.get(step, 0), iteration + 1)
     steps = out["steps"]

@@ -174,7 +174,7 @@ def main(argv=None):
     print(f"constant-factor solve A0^-1 x (median of {args.repeats}):")
     for label, lu in kernels.items():
         fill = lu.fill if isinstance(lu, LUFactor) else lu.L.nnz + lu.U.nnz
-        us = _kernel_us(lambda: lu.solve(x), 10 * args.steps // 3 or 1, args.repeats)
+        us = _kernel_us(lambda lu=lu: lu.solve(x), 10 * args.steps // 3 or 1, args.repeats)
         print(f"  {label:38s} {us:7.1f} us  (factor entries {fill})")
 
     # 2. full steps, interleaved

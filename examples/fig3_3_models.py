@@ -144,7 +144,7 @@ def clearance_table(results, out_dir):
     rows = ["| model | peak disk w at slider (um) | peak relative displacement (nm) | min clearance (nm) at (ms) | "
             "dimple opened | failure |", "|---|---|---|---|---|---|"]
     numbers = dict(MODELS)
-    for model, (t, w, s, _run) in results.items():
+    for model, (_t, w, s, _run) in results.items():
         bag = Path(out_dir) / model / "bag"
         t_c, c = read_interface(bag).clearance["min"]
         ax.plot(t_c * 1e3, c * 1e9, linewidth=1.0, label=f"Case {numbers[model]} ({model})")

@@ -103,7 +103,9 @@ def write_plots(source, out_dir, *, namespace: str | None = None) -> list[Path]:
 
     if groups.get("shock"):
         fig, (ax,) = _new_figure()
-        shock = {"base acceleration z": (t, m_s2_to_g(a)) for t, a in groups["shock"].values()}
+        several = len(groups["shock"]) > 1
+        shock = {f"base acceleration z ({topic})" if several else "base acceleration z": (t, m_s2_to_g(a))
+                 for topic, (t, a) in groups["shock"].items()}
         _lines(ax, shock, 1.0, "Shock: base acceleration", "acceleration [G]")
         written.append(_save(fig, out / "shock_acceleration.png"))
 

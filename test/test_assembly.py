@@ -17,7 +17,7 @@ from hdd_sim_ros.core.structure.assembly import assemble
 from hdd_sim_ros.core.structure.bearings import BearingParams, fdb_coupling
 from hdd_sim_ros.core.structure.component import Component
 from hdd_sim_ros.core.structure.disk import DiskParams, build_disk, clamped, point_operator
-from hdd_sim_ros.core.structure.ties import Fix, fix, nodal_tie, rigid_tie
+from hdd_sim_ros.core.structure.ties import fix, nodal_tie, rigid_tie
 
 K6 = ("ux", "uy", "uz", "rx", "ry", "rz")
 DISK = DiskParams(n_radial=3, n_theta=16, rpm=0.0, damping_ratio=0.0)

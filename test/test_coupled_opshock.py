@@ -15,7 +15,6 @@
   by less than 0.01 nm.
 * Layout: processes and single layouts record identical histories (slow).
 """
-import copy
 
 import numpy as np
 import pytest

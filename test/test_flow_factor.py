@@ -133,7 +133,7 @@ def test_abramowitz_functions_match_direct_quadrature():
     from scipy.integrate import quad
     for n in (-1, 0, 1, 2):
         for x in (1e-5, 0.03, 0.7, 4.0, 25.0):
-            ref = quad(lambda t: t**n * np.exp(-t * t - x / t), 0, np.inf,
+            ref = quad(lambda t, n=n, x=x: t**n * np.exp(-t * t - x / t), 0, np.inf,
                        epsabs=0, epsrel=1e-13, limit=200)[0]
             assert abramowitz_t(n, x)[0] == pytest.approx(ref, rel=1e-10)
     for n in (0, 1, 2):

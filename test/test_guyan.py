@@ -18,7 +18,6 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 
-from hdd_sim_ros.core.structure.component import Component
 from hdd_sim_ros.core.structure.guyan import guyan_reduce, select_masters, slave_cutoff_hz
 from hdd_sim_ros.core.structure.parts_builder import Material, PartBuilder, STEEL, tube_section
 

@@ -168,7 +168,7 @@ def test_forced_sdof_converges_at_second_order(zeta):
         dt_ns = T_end_ns // n_steps
         state = solver.initial_state([0.0], [0.0], [0.0])
         err = 0.0
-        for i in range(n_steps):
+        for _ in range(n_steps):
             t_next = ns_to_s(state.t_ns + dt_ns)
             state = solver.step(state, dt_ns, [F0 * math.sin(Om * t_next)])
             err = max(err, abs(state.u[0] - forced_sdof_exact(m, c, k, F0, Om, t_next)))
@@ -190,7 +190,7 @@ def test_unconstrained_step_matches_independent_dense_newmark(n):
     a = np.linalg.solve(M, F0 - C @ v - K @ u)
     assert rel_err(state.a, a) <= 1e-12
     dt_ns = 2000
-    for i in range(20):
+    for _ in range(20):
         F = rng.normal(size=n)
         state = solver.step(state, dt_ns, F)
         u, v, a, _ = dense_newmark_step(M, C, K, u, v, a, ns_to_s(dt_ns), F)

@@ -14,9 +14,8 @@ Sources
 import numpy as np
 import pytest
 import scipy.linalg as sl
-import scipy.sparse.linalg as spla
 
-from hdd_sim_ros.core.structure.guyan import guyan_reduce, select_masters, slave_cutoff_hz
+from hdd_sim_ros.core.structure.guyan import guyan_reduce, select_masters
 from hdd_sim_ros.core.structure.parts import (ALUMINIUM, STAINLESS, STEEL, BasePlateParams, HAAParams,
                                               HousingParams, HubParams, PivotShaftParams, PivotSleeveParams,
                                               build_base_plate, build_haa, build_housing, build_hub,

@@ -72,7 +72,7 @@ def run(solver, contact, d, Mr, accel, dt_ns, n_steps, state0=None, max_passes=4
         a = accel(state.t_ns + dt_ns)
         Fb = -Mr * a
         f = 0.0
-        for npass in range(1, max_passes + 1):
+        for npass in range(1, max_passes + 1):  # noqa: B007 (npass is recorded after the loop)
             s = solver.step(state, dt_ns, Fb, F_impulsive=e * f) if imp else solver.step(state, dt_ns, Fb + e * f)
             c = solver.compliance(dt_ns, [d], impulsive=imp)[0, 0]
             trial = contact.trial(dt_ns, a, float(s.u[d]), f, c)

@@ -160,7 +160,6 @@ def _taper_flat_load(n):
     taper = Recess(lambda x, y: np.maximum(0.0, 5e-3 * (1.5e-4 - x)))
     g = make_grid(taper, n, n)
     U = 20.0
-    xm = 0.5 * (g.x_m[1:] + g.x_m[:-1])
     st = ReynoldsSetup(sample_gap(taper, g), np.full((n, n - 1), U), np.zeros((n - 1, n)),
                        PA, 68.6e-9, MU, "fukui_kaneko", 50e-9)
     sol = solve_reynolds(st, face_coefficients(st, 50e-9, 100e-6, 0.0))

@@ -5,7 +5,6 @@
 """
 import json
 import sys
-from pathlib import Path
 
 from hdd_sim_ros.units import M_PER_MM, M_PER_NM, N_PER_GF, RAD_PER_URAD
 

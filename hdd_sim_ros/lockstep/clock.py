@@ -262,10 +262,10 @@ class LockstepClock:
                 self._announce(step, iteration, t_next, dt_ns, first_iteration=first)
                 keys = [(name, step, iteration) for name in names]
 
-                def failed():   # an error ends the wait: the failed one's peers may wait on it
+                def failed(keys=keys):   # an error ends the wait: the failed one's peers may wait on it
                     return [self._reports[k] for k in keys if k in self._reports
                             and self._reports[k].status == proto.ERROR]
-                if not self._wait(lambda: all(k in self._reports for k in keys) or failed(),
+                if not self._wait(lambda keys=keys: all(k in self._reports for k in keys) or failed(),
                                   self.config.step_timeout_s):
                     stalled = ", ".join(k[0] for k in keys if k not in self._reports)
                     raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): no report within "

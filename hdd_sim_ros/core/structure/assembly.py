@@ -105,7 +105,9 @@ def _dependency_rows(parts, offsets, ties: Sequence[Tie], fixes: Sequence[Fix]):
         gm = offsets[tie.master_part] + tie.master_dofs
         claim(gs.tolist(), f"tie {tie.slave_part}->{tie.master_part}")
         r, c = np.nonzero(tie.T)
-        rows.append(gs[r]); cols.append(gm[c]); vals.append(tie.T[r, c])
+        rows.append(gs[r])
+        cols.append(gm[c])
+        vals.append(tie.T[r, c])
     for f in fixes:
         if f.part not in parts:
             raise ValueError(f"fixed DOFs: no part {f.part!r}; parts: {', '.join(parts)}")
@@ -113,7 +115,9 @@ def _dependency_rows(parts, offsets, ties: Sequence[Tie], fixes: Sequence[Fix]):
     dep = np.zeros(n_full, dtype=bool)
     dep[list(owner)] = True
     free = np.flatnonzero(~dep)
-    rows.append(free); cols.append(free); vals.append(np.ones(free.size))
+    rows.append(free)
+    cols.append(free)
+    vals.append(np.ones(free.size))
     S = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n_full, n_full))
     return S, dep, free
 

@@ -189,7 +189,7 @@ class SliderDynamics:
         q = q_pred + b * dt_s**2 * s.a
         wP = self.balance.wP
         du = np.inf
-        for it in range(1, max_iter + 1):
+        for it in range(1, max_iter + 1):  # noqa: B007 (it, the iteration count, is used after the loop)
             theta = self.T @ q
             if not np.all(np.isfinite(theta)):
                 raise FilmStepFailed("the slider's Newton iterate is not finite", dt_s, theta)

@@ -268,7 +268,7 @@ def _stiffness(setup, bal, theta, P, lu, nun):
     _R, A = residual_and_jacobian(setup, coeffs, P)
     B, Dd = sensitivities(setup, bal, theta, P, nun, coeffs)
     X = lu.solve(B)
-    for k in range(12):
+    for k in range(12):  # noqa: B007 (k counts the steps, logged after the loop)
         dX = lu.solve(B - A @ X)
         X += dX
         if np.max(np.abs(dX)) <= 1e-7 * np.max(np.abs(X)):
