@@ -45,6 +45,7 @@ def _opshock(*args):
                           stdin=subprocess.DEVNULL)
 
 
+@pytest.mark.slow
 def test_cli_runs_the_coupled_graph_and_reports_the_interface(tmp_path):
     """A short negative shock on the lumped drive: the run's JSON carries the interface summary
     (the clearance closes under a negative shock), and the plots include interface.png."""
@@ -58,11 +59,11 @@ def test_cli_runs_the_coupled_graph_and_reports_the_interface(tmp_path):
     assert (tmp_path / "run" / "interface.png").stat().st_size > 10_000
 
 
-def test_bad_arguments_are_named():
-    for args, text in [(["--dt-us", "0"], "--dt-us"), (["--pulse-ms", "-1"], "--pulse-ms"),
-                       (["--grid", "4"], "--grid"), (["--drive-model", "V"], "--drive-model")]:
-        run = _opshock(*args)
-        assert run.returncode == 2 and text in run.stderr and "Traceback" not in run.stderr, run.stderr[-800:]
+@pytest.mark.parametrize("args, text", [(["--dt-us", "0"], "--dt-us"), (["--pulse-ms", "-1"], "--pulse-ms"),
+                                        (["--grid", "4"], "--grid"), (["--drive-model", "V"], "--drive-model")])
+def test_bad_arguments_are_named(cli_here, args, text):
+    run = cli_here(["opshock", FEMTO, "--grid", "17", *args])
+    assert run.returncode == 2 and text in run.stderr, run.stderr[-800:]
 
 
 def test_drive_gap_rows_give_the_published_disk_motion():

@@ -160,7 +160,6 @@ def _taper_flat_load(n):
     taper = Recess(lambda x, y: np.maximum(0.0, 5e-3 * (1.5e-4 - x)))
     g = make_grid(taper, n, n)
     U = 20.0
-    xm = 0.5 * (g.x_m[1:] + g.x_m[:-1])
     st = ReynoldsSetup(sample_gap(taper, g), np.full((n, n - 1), U), np.zeros((n - 1, n)),
                        PA, 68.6e-9, MU, "fukui_kaneko", 50e-9)
     sol = solve_reynolds(st, face_coefficients(st, 50e-9, 100e-6, 0.0))
@@ -170,6 +169,7 @@ def _taper_flat_load(n):
     return np.sum((P - 1) * PA * g.cv_area_m2())
 
 
+@pytest.mark.slow
 def test_taper_flat_load_converges_at_second_order():
     """2-D taper-flat slider (taper end at x = 0.15 L inside a cell): the load on grids
     33, 65, 129 converges; the observed order log2(d1/d2) of successive differences is
