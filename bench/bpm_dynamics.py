@@ -24,7 +24,7 @@ from hdd_sim_ros.core.airbearing.steady.fly import load_case  # noqa: E402
 def per_step(over, grid, steps, dt_s):
     case = load_case(ROOT / "config/sliders/femto_multidepth.yaml", overrides=over)
     dyn = SliderDynamics(case.geometry, case.conditions, grid=(grid, grid))
-    for k in range(3):   # warm: the tap, the first LUs
+    for _ in range(3):   # warm: the tap, the first LUs
         dyn.step(dt_s, force=(2e-4, 0.0, 0.0))
     t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(steps):

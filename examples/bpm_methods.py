@@ -44,7 +44,7 @@ def coefficient_errors(heights_nm, orders, h_min_nm=5.0):
 
 
 def fly(grid, pattern=None):
-    from hdd_sim_ros.core.airbearing.bpm.homogenization import BitPattern, EffectiveGap, effective_gap
+    from hdd_sim_ros.core.airbearing.bpm.homogenization import effective_gap
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
     over = {"solver.nx": grid, "solver.ny": grid, "solver.grid": "uniform", "solver.scheme": "tvd"}
     table_s = 0.0
@@ -90,7 +90,7 @@ def main():
                 case["methods"][name] = {"min_fh_nm": fh, "loss_nm": smooth - fh, "table_s": table_s,
                                          "flight_s": flight_s}
             ref = case["methods"]["complete"]["loss_nm"]
-            for name, m in case["methods"].items():
+            for m in case["methods"].values():
                 m["fh_difference_pct_of_loss"] = 100.0 * (m["loss_nm"] - ref) / ref
             print(f"recess {recess:.2f} h_p {hp:g} nm: loss complete {ref:.4f} nm; "
                   + "; ".join(f"{k} {m['fh_difference_pct_of_loss']:+.3f} % (table {m['table_s']:.2f} s, "

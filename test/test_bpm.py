@@ -237,7 +237,7 @@ def test_moving_couette_gap_mirrors_the_static_one_about_the_mean_gap():
 
 # -- Taylor-expansion homogenization (eqs. 5.18-5.19) -----------------------------------
 
-from hdd_sim_ros.core.airbearing.bpm.taylor import TaylorCoefficients, cell_jets, taylor_error_table  # noqa: E402
+from hdd_sim_ros.core.airbearing.bpm.taylor import cell_jets, taylor_error_table  # noqa: E402
 
 
 def test_taylor_jets_are_the_cell_problem_and_its_derivatives():

@@ -14,7 +14,6 @@ sweep must bracket A* within its tolerance. Then: a sweep SIGKILLed halfway and 
 only the probes its store lacks (counted), leaves no worker behind, and finds the same result.
 """
 import json
-import os
 import signal
 import subprocess
 import sys

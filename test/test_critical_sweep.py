@@ -5,7 +5,6 @@ its own definition), so "found within the tolerance" is exact: the threshold lie
 reported bracket, whose width is at most the tolerance. The graph stand-in with a threshold
 known from linearity is in test/test_critical_graph.py (slow).
 """
-import json
 import math
 import socket
 import subprocess
