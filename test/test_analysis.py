@@ -8,7 +8,6 @@ from rosbags.typesys import Stores, get_typestore
 
 from hdd_sim_ros.analysis import AnalysisError, histories, load_summary_source, summarize
 from hdd_sim_ros.bag import SplitBagWriter
-from hdd_sim_ros.plots import write_plots
 from hdd_sim_ros.units import STANDARD_GRAVITY_M_S2
 
 TS = get_typestore(Stores.ROS2_JAZZY)
@@ -207,6 +206,7 @@ def test_histories_reproduce_the_written_series(run_bag):
 
 @pytest.mark.slow
 def test_write_plots_writes_one_nonempty_png_per_group(run_bag, summary, tmp_path):
+    from hdd_sim_ros.plots import write_plots   # matplotlib: imported by the plotting tests only
     paths = write_plots(run_bag, tmp_path / "plots")
     assert [p.name for p in paths] == ["structure_displacement.png", "ramp.png",
                                        "shock_acceleration.png", "clearance.png"]
@@ -217,6 +217,7 @@ def test_write_plots_writes_one_nonempty_png_per_group(run_bag, summary, tmp_pat
 
 @pytest.mark.slow
 def test_plots_accept_a_summary_or_histories_as_source(run_bag, summary, tmp_path):
+    from hdd_sim_ros.plots import write_plots
     hist = histories(run_bag)
     assert set(load_summary_source(summary)) == set(hist)
     assert load_summary_source(hist) is hist

@@ -204,6 +204,7 @@ def test_newton_krylov_steps_reach_the_same_attitude_as_fresh_lu_steps(monkeypat
                                atol=1e-4 * np.abs(lu.stiffness).max())
 
 
+@pytest.mark.slow
 def test_shear_moment_of_the_design_file_raises_fh_by_about_one_and_a_half_percent():
     """operating.shear_moment (default on, as CML) on the pico taper-flat: the ABS drag,
     applied a slider thickness below the pivot, tilts the nose down, so pitch falls and FH

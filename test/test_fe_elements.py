@@ -115,6 +115,7 @@ def _square_plate(n, bc, a=1.0, h=0.01, membrane=False):
     return c, to_lambda
 
 
+@pytest.mark.slow
 def test_simply_supported_plate_converges_at_second_order():
     """SSSS square plate (h/a = 0.01): omega_11 from Navier's closed form; error of the
     MITC4 element decays at second order (observed order from a log-log fit over 4, 8, 16

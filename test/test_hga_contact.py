@@ -233,6 +233,7 @@ def test_small_shock_keeps_the_dimple_closed_near_the_preload(drive_runs):
     assert np.abs(d[:, 0] / 0.014709975 - 1).max() < 0.5
 
 
+@pytest.mark.slow
 def test_air_bearing_stand_in_holds_the_slider_on_the_disk():
     """With the air-bearing stand-in (1.15e6 N/m) the slider follows the disk under a 10 G
     shock: |w - u_z| stays below 1 % of the disk motion under the slider (a sign error in the

@@ -135,6 +135,7 @@ def test_base_plate_mode_type_matches_table_3_1(k, mode, which):
     assert int(np.sum(s < 0)) == {"umbrella": 0, "bending": 1, "twisting": 2}[mode], s
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("k,mode", list(enumerate(TABLE_3_1_HAA)))
 def test_haa_mode_frequency_matches_table_3_1(k, mode):
     """k-th elastic mode of the default HAA, pivot fixed (models I and II), within 5 % of

@@ -132,6 +132,7 @@ def test_launcher_run_records_the_seven_outputs(tmp_path, cache_dir, responses):
         np.testing.assert_array_equal(v[1:], responses["disk"][:len(v) - 1, i])
 
 
+@pytest.mark.slow
 def test_top_ramp_caps_the_disk_at_the_ramp_node(tmp_path, cache_dir):
     """Rigid top ramp 20 um from the disk (the coarse disk alone moves ~150 um there): the disk
     at the ramp never passes -gap (1e-9 relative), and the ramp pushes (force > 0 along +z)."""
