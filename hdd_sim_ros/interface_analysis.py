@@ -21,7 +21,7 @@ torque.x roll), ``air_bearing/force_parts`` (JointState effort: positive, negati
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -323,8 +323,3 @@ def interface_lines(summary: dict) -> str:
                  f"  FAILURE: {failure['mechanism']} at {failure['time_ms']:.4f} ms, (x, y) = "
                  f"({failure['x_mm']:.3f}, {failure['y_mm']:.3f}) mm")
     return "\n".join(lines)
-
-
-def as_dict(failure: Failure | None) -> dict | None:
-    """A Failure as a plain dict (None stays None)."""
-    return None if failure is None else asdict(failure)

@@ -115,7 +115,6 @@ class LockstepClock:
         self.budget = None
         self.stop_requested = False
         self.stopped_by = None   # "stopped by NAME after step N" when a participant ended the run
-        self.cuts = 0            # steps retried with a smaller dt
         self._ready = set()
         self._reports = {}
         self._stopped = set()
@@ -298,7 +297,6 @@ class LockstepClock:
                                 "raise max_iterations or lower min_dt_us", 5)
             dt_ns //= 2
             first = iteration + 1
-            self.cuts += 1
 
 
     def _wait_for_recorder(self, step):

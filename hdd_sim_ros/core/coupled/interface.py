@@ -34,7 +34,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["FilmSample", "GapCoupling", "InterfaceStep", "film_drift", "gap_scale", "PROBE"]
+__all__ = ["FilmSample", "GapCoupling", "InterfaceStep", "film_drift", "PROBE"]
 
 PROBE = np.array([1e-3, 1e-6, 1e-6])
 """Load increments (N, N m, N m) of the forward differences that give dS/dQ: about a tenth
@@ -99,11 +99,6 @@ def film_drift(last: FilmSample, before: FilmSample, step_ratio: float = 1.0) ->
     to the last: the pressure's own evolution, extrapolated (first order) into the next step's
     prediction."""
     return step_ratio * ((last.Q - before.Q) - last.jacobian @ (last.theta - before.theta))
-
-
-def gap_scale(length_m: float, width_m: float) -> np.ndarray:
-    """(3,) the gap change per unit of (fh, pitch, roll): 1, L, W (m per m, m per rad)."""
-    return np.array([1.0, length_m, width_m])
 
 
 class InterfaceStep:
