@@ -235,3 +235,21 @@ def test_positive_short_pulse_failure_is_a_head_slap(tmp_path):
     assert failure["mechanism"] == "head-slap"
     assert failure["negative_force_time_ms"] < failure["time_ms"]
     assert summary["net_force_n"]["min"] < 0
+
+
+def test_the_films_per_step_outputs_are_checked_for_completeness(tmp_path):
+    """The film's attitude, force, clearance and force split are per-step topics from the
+    steady flight (step 0) on: a coupled run has every one of them for every step, and one
+    message the recorder acknowledges but does not write fails the run naming the step."""
+    from hdd_sim_ros.lockstep.clock import EXIT_BAG_INCOMPLETE
+    s = _lumped(**{"lockstep_clock.duration_ms": 0.02, "lockstep_clock.dt_us": 1.0})
+    topics = launcher.step_topics(launcher.check(s)[1])
+    for name in ("attitude", "force", "clearance", "force_parts"):
+        assert f"air_bearing/{name}" in topics
+    assert "air_bearing/pressure" not in topics and "air_bearing/failure" not in topics
+    result = launcher.run_single(s, tmp_path / "whole", "/whole")
+    assert result.ok and result.bag_steps == result.steps == 20, result.reason
+    dropped = scn.apply_overrides(s, ["bag_recorder.drop_for_test=air_bearing/clearance@7"])
+    result = launcher.run_single(dropped, tmp_path / "drop", "/drop")
+    assert not result.ok and result.exit_code == EXIT_BAG_INCOMPLETE
+    assert "step 7 " in result.reason and "/drop/air_bearing/clearance" in result.reason

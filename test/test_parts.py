@@ -119,7 +119,8 @@ def _rigid_mass(c, axis):
 
 def test_rigid_translation_mass_equals_hand_computed_mass():
     """r^T M r along x, y, z equals the total mass from the parameters (1e-9 relative) for the
-    base plate, hub and HAA (tapered strips, hinge, flexure, slider block)."""
+    base plate, hub and HAA (tapered strips, hinge, flexure, slider block; the load beam weighs its
+    mass gauge)."""
     p = BasePlateParams()
     expect = {"base": ALUMINIUM.rho_kg_m3 * p.length_m * p.width_m * p.thickness_m}
     h = HubParams()
@@ -132,7 +133,7 @@ def test_rigid_translation_mass_equals_hand_computed_mass():
     w_at = lambda s: a.load_beam_root_width_m + s / a.load_beam_length_m * (a.load_beam_tip_width_m - a.load_beam_root_width_m)
     hinge = a.hinge_length_m * (w_at(0) + w_at(a.hinge_length_m)) / 2 * a.hinge_thickness_m
     beam = ((a.load_beam_length_m - a.hinge_length_m) * (w_at(a.hinge_length_m) + w_at(a.load_beam_length_m)) / 2
-            + a.tab_length_m * a.load_beam_tip_width_m) * a.load_beam_thickness_m
+            + a.tab_length_m * a.load_beam_tip_width_m) * a.load_beam_mass_thickness_m
     flex = a.flexure_length_m * a.flexure_width_m * a.flexure_thickness_m
     expect["haa"] = (ALUMINIUM.rho_kg_m3 * arm + STAINLESS.rho_kg_m3 * (hinge + beam + flex) + a.slider_mass_kg)
     comps = {"base": build_base_plate(BasePlateParams(support="free")), "hub": _part("hub"), "haa": _part("haa")}
@@ -189,3 +190,31 @@ def test_bad_parameters_name_the_field(cls, field, value, match):
     """Invalid parameters raise ValueError naming the field (and the fix)."""
     with pytest.raises(ValueError, match=match):
         cls(**{field: value})
+
+
+def test_dimple_unload_per_g_is_the_propped_cantilever_reaction():
+    """``dimple_unload_per_g`` on a load beam that is a uniform beam clamped at the swage (rigid,
+    massless arm), propped at the dimple and overhanging by the tab (massless, soft flexure):
+    the prop reaction of a uniform load q on span L with overhang a is
+    q (3 L / 8 + a + 3 a^2 / (4 L)) whatever the bending stiffness (beam theory, superposition
+    of cantilever deflections); 1 % for the plate strip's shear and anticlastic terms."""
+    import dataclasses
+    from hdd_sim_ros.core.structure.parts_actuator import G_STANDARD, dimple_unload_per_g
+    from hdd_sim_ros.core.structure.parts_builder import Material
+    t, w = 80e-6, 2.0e-3
+    p = dataclasses.replace(
+        HAAParams(), arm_material=Material(1e15, 0.3, 1e-6), flexure_material=Material(1e3, 0.3, 1e-6),
+        hinge_thickness_m=t, load_beam_thickness_m=t, load_beam_mass_thickness_m=t,
+        load_beam_root_width_m=w, load_beam_tip_width_m=w, flexure_gap_m=0.0, damping=None)
+    q = STAINLESS.rho_kg_m3 * t * w * G_STANDARD
+    L, a = p.load_beam_length_m, p.tab_length_m
+    expect = q * (3 * L / 8 + a + 3 * a**2 / (4 * L))
+    assert abs(dimple_unload_per_g(p) / expect - 1) < 0.01
+
+
+def test_default_haa_lifts_off_at_523_g():
+    """The default HAA keeps the femto's 1.5 gf preload at the dimple up to 523 G quasi-static
+    (config/drives/README.md: the load beam was sized for it; 1 %)."""
+    from hdd_sim_ros.core.structure.parts_actuator import G_STANDARD, dimple_unload_per_g
+    lift_off_g = 1.5e-3 * G_STANDARD / dimple_unload_per_g()
+    assert abs(lift_off_g / 523.0 - 1) < 0.01

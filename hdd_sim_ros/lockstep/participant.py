@@ -84,6 +84,9 @@ class ParticipantRuntime:
         try:
             if not self.started:
                 self.started = True
+                prepare = getattr(self.component, "prepare", None)
+                if prepare is not None:   # set up the initial state (e.g. the steady flight)
+                    prepare()
                 self._publish_outputs(tick.t_ns - tick.dt_ns if tick.command == proto.CMD_STEP else tick.t_ns)
             previous = self.tick
             outputs = ()

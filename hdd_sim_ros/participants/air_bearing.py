@@ -181,7 +181,19 @@ class AirBearingParticipant:
         """(topic, type) of every output, known before anything is solved."""
         return TOPICS
 
+    @property
+    def step_topics(self):
+        """Outputs published for every step from the initial state (the steady flight) on;
+        the pressure map (every ``pressure_every`` steps) and the failure (once) are not."""
+        every_step = [topic for topic, _ in TOPICS if topic not in ("air_bearing/pressure", "air_bearing/failure")]
+        return every_step if self.coupled else every_step[:2]
+
     # --- set-up -----------------------------------------------------------------------
+    def prepare(self):
+        """Fly the steady attitude before the first step: it is the initial state (step 0)."""
+        if self.result is None:
+            self._fly()
+
     def _fly(self):
         from hdd_sim_ros.core.airbearing.steady.fly import fly_case
         options = {}

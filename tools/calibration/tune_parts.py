@@ -29,7 +29,7 @@ import scipy.sparse.linalg as spla
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from hdd_sim_ros.core.structure.parts_actuator import HAAParams, build_haa  # noqa: E402
+from hdd_sim_ros.core.structure.parts_actuator import HAAParams, build_haa, dimple_unload_per_g  # noqa: E402
 from hdd_sim_ros.core.structure.parts_base import BasePlateParams, build_base_plate  # noqa: E402
 
 
@@ -161,7 +161,9 @@ TUNE = {  # name: (function, start, lower, upper, targets)
              [1313.0, 2243.0, 2595.0]),
     "casting": (casting_freqs, [2.0e-3, 3.0e-3, 0.020, 0.004], [1.5e-3, 1.0e-3, 0.010, 0.0],
                 [3.0e-3, 8.0e-3, 0.030, 0.015], [1313.0, 2243.0, 2595.0]),
-    "haa": (haa_freqs, [0.12e-3, 0.65e-3, 0.15e-3], [20e-6, 0.2e-3, 50e-6], [0.2e-3, 1e-3, 0.4e-3],
+    # from a soft hinge on a stiff arm: started from a stiff hinge the fit lands on a second
+    # solution (a 0.29 mm arm whose own bending is the 1st mode, lift-off below 100 G)
+    "haa": (haa_freqs, [45e-6, 0.7e-3, 0.17e-3], [20e-6, 0.2e-3, 50e-6], [0.2e-3, 1e-3, 0.4e-3],
             [472.0, 1631.0, 2489.0]),
 }
 
@@ -178,6 +180,9 @@ def tune(name):
     for k, (got, lab) in enumerate(zip(f, labels)):
         want = f"target {target[k]:7.1f}  error {100 * (got / target[k] - 1):+6.2f} %" if k < 3 else ""
         print(f"   {got:8.1f} Hz  {lab:9s} {want}")
+    if name == "haa":
+        unload = dimple_unload_per_g(haa_params(x))
+        print(f"   dimple unload {unload * 1e3:.4f} mN/G: G-lift-off {1.5e-3 * 9.80665 / unload:.0f} G at 1.5 gf")
     return x
 
 

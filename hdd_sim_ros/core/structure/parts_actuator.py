@@ -9,7 +9,9 @@ pivot toward the slider, ``e_s = (-cos a, sin a, 0)`` for ``arm_angle_rad = a``)
   pivot axis (rigid bore; the sleeve's ``haa`` node ties there).
 * **load beam** -- MITC4 strip from the swage point to the tab tip; the first
   ``hinge_length_m`` is the thin spring (hinge) region of thickness ``hinge_thickness_m``,
-  the rest ``load_beam_thickness_m`` (an *equivalent* flat thickness for the formed rails);
+  the rest ``load_beam_thickness_m``, an *equivalent* flat thickness for the formed rails'
+  bending stiffness, with the mass of ``load_beam_mass_thickness_m`` (sheet and rails as one
+  flat stainless gauge: a railed load beam is far stiffer than a flat sheet of its mass);
   width tapering ``load_beam_root_width_m`` -> ``load_beam_tip_width_m``. The swage (boss)
   is rigid: arm tip row and load-beam root row are linked to one ``swage`` node.
 * **flexure** -- two thin outrigger strips of frame elements (each ``flexure_width_m / 2``
@@ -47,19 +49,30 @@ in the flexure and dimple (the ``flexure`` label of :mod:`.modes` uses the same 
 kinetic-energy criterion). Defaults (hinge, arm and flexure width) were fitted with
 ``tools/calibration/tune_parts.py``: 472.0 / 1631.0 / 2489.0 Hz with the pivot fixed (flexure gauge
 14 um, 2 mm outriggers 1.4 mm apart, load beam 100 um equivalent thickness put the
-third bending mode, 2.94 kHz, above the gimbal modes).
+third bending mode above the gimbal modes).
+
+G-lift-off (:func:`dimple_unload_per_g`): the load beam's mass, not Table 3.1, sets the shock
+at which the dimple opens; the reference's drive survives 400 G / 2 ms (Figs. 3.3-3.7), which a
+flat 100 um load beam 15 mm long (39 mg, lift-off 117 G at 1.5 gf) cannot. The default load
+beam is 10 mm long (on a 25 mm arm: the slider where it was), 3.5 -> 1.5 mm wide, with the
+mass of a 25 um gauge (7 mg) and a 40 um hinge: it unloads the dimple by 0.0281 mN per G, so
+1.5 gf lifts off at 523 G quasi-static.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
+import scipy.sparse.linalg as spla
 
 from hdd_sim_ros.core.structure.component import Component
 from hdd_sim_ros.core.structure.parts_builder import (ALUMINIUM, KINDS6, STAINLESS, Material, PartBuilder, RayleighDamping, axis_grid,
                             check_positive, rect_section, strip_mesh)
 
-__all__ = ["HAAParams", "build_haa"]
+__all__ = ["HAAParams", "build_haa", "dimple_unload_per_g"]
+
+G_STANDARD = 9.80665
+"""Standard gravity, m/s^2 (the G of shock amplitudes)."""
 
 
 @dataclass(frozen=True)
@@ -68,22 +81,23 @@ class HAAParams:
 
     pivot_xy_m: tuple = (0.032, 0.0)
     arm_angle_rad: float = 0.6
-    arm_length_m: float = 0.020
+    arm_length_m: float = 0.025
     arm_bore_radius_m: float = 4.0e-3
     arm_root_width_m: float = 9.0e-3
     arm_tip_width_m: float = 5.0e-3
-    arm_thickness_m: float = 0.64e-3         # Table 3.1 fit (2nd bending), tools/calibration/tune_parts.py
+    arm_thickness_m: float = 0.731e-3        # Table 3.1 fit (2nd bending), tools/calibration/tune_parts.py
     arm_material: Material = ALUMINIUM
     hinge_length_m: float = 2.0e-3
-    hinge_thickness_m: float = 0.173e-3      # Table 3.1 fit (1st bending), tools/calibration/tune_parts.py
-    load_beam_length_m: float = 0.015
-    load_beam_root_width_m: float = 5.0e-3
+    hinge_thickness_m: float = 39.8e-6       # Table 3.1 fit (1st bending), tools/calibration/tune_parts.py
+    load_beam_length_m: float = 0.010
+    load_beam_root_width_m: float = 3.5e-3
     load_beam_tip_width_m: float = 1.5e-3
     load_beam_thickness_m: float = 0.10e-3
+    load_beam_mass_thickness_m: float = 25e-6   # sheet + rails as a flat stainless gauge: G-lift-off 523 G
     load_beam_material: Material = STAINLESS
     tab_length_m: float = 1.5e-3
     flexure_length_m: float = 2.0e-3
-    flexure_width_m: float = 0.174e-3        # Table 3.1 fit (flexure mode), tools/calibration/tune_parts.py
+    flexure_width_m: float = 0.1744e-3       # Table 3.1 fit (flexure mode), tools/calibration/tune_parts.py
     flexure_thickness_m: float = 14e-6
     flexure_gap_m: float = 1.4e-3            # two gimbal outriggers 1.4 mm apart (0: one strip)
     flexure_material: Material = STAINLESS
@@ -145,6 +159,13 @@ def _slider_mass_matrix(p: HAAParams) -> np.ndarray:
     return out
 
 
+def _load_beam_section(p: HAAParams) -> Material:
+    """The load beam's equivalent flat plate: stiffness of ``load_beam_thickness_m``, mass of
+    ``load_beam_mass_thickness_m`` (the density scaled by their ratio)."""
+    m = p.load_beam_material
+    return replace(m, rho_kg_m3=m.rho_kg_m3 * p.load_beam_mass_thickness_m / p.load_beam_thickness_m)
+
+
 def build_haa(p: HAAParams = HAAParams(), dimple_contact: bool = False) -> Component:
     """Full FE model of the head actuator assembly (see module docstring); rotating part II.
 
@@ -184,7 +205,7 @@ def build_haa(p: HAAParams = HAAParams(), dimple_contact: bool = False) -> Compo
     s_mid = 0.5 * (s_lb[:-1] + s_lb[1:])
     in_hinge = np.repeat(s_mid < s_swage + p.hinge_length_m - 1e-12, p.n_across - 1)
     b.add_plates(quads[in_hinge], p.hinge_thickness_m, p.load_beam_material)
-    b.add_plates(quads[~in_hinge], p.load_beam_thickness_m, p.load_beam_material)
+    b.add_plates(quads[~in_hinge], p.load_beam_thickness_m, _load_beam_section(p))
     b.rigid_link(swage, np.r_[arm[-1], lb[0]])
 
     # 3. flexure: one strip on the axis (flexure_gap_m = 0) or two outrigger strips at
@@ -229,3 +250,23 @@ def build_haa(p: HAAParams = HAAParams(), dimple_contact: bool = False) -> Compo
     else:
         b.add_spring(int(lb[i_dimple, mid]), int(fx[-1]), {"uz": p.dimple_stiffness_n_m})
     return b.build(interfaces, rotating=True, damping=p.damping)
+
+
+def dimple_unload_per_g(p: HAAParams = HAAParams()) -> float:
+    """Quasi-static loss of dimple force per G of positive shock, N/G (the HAA's G-lift-off is
+    the preload divided by this).
+
+    The HAA fixed at the pivot, the slider held by the air bearing (its uz, rx, ry fixed) and
+    the load beam's dimple node held: under a uniform 1 G body load along z the reaction at the
+    dimple node is what the suspension's own inertia takes off the dimple (the slider's inertia
+    goes to the air bearing, not the dimple)."""
+    c = build_haa(p, dimple_contact=True)
+    dimple = int(c.interfaces["dimple"][0])
+    held = set(c.interfaces["pivot"].tolist()) | {c.index("slider.uz"), c.index("slider.rx"),
+                                                  c.index("slider.ry"), dimple}
+    free = np.array(sorted(set(range(c.n)) - held))
+    load = -(c.M @ c.influence(2)) * G_STANDARD
+    K = c.K.tocsc()
+    u = np.zeros(c.n)
+    u[free] = spla.spsolve(K[free][:, free], load[free])
+    return float(abs((K @ u - load)[dimple]))
