@@ -77,7 +77,14 @@ def run_models(out_dir, extra=(), layout="single", models=MODELS, coupled=False)
     return results
 
 
-def plot(results, out_dir):
+def shock_label(extra=(), coupled=False):
+    """'400 G / 2 ms' of the scenario the models run (after ``extra``)."""
+    base = scn.load(COUPLED if coupled else SCENARIO)
+    shock = scn.section(scn.apply_overrides(base, list(extra)), "shock_generator")
+    return f"{float(shock['amplitude_g']):g} G / {float(shock['pulse_width_ms']):g} ms"
+
+
+def plot(results, out_dir, shock="400 G / 2 ms"):
     """Write the two PNGs; return their paths."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -98,7 +105,7 @@ def plot(results, out_dir):
                     label=f"Case {numbers.get(model, '?')} ({model})")
         ax.set_xlabel("time [ms]")
         ax.set_ylabel("displacement [um]  (+z: head toward disk)")
-        ax.set_title(f"{title}\n400 G / 2 ms positive half-sine shock")
+        ax.set_title(f"{title}\n{shock} half-sine shock")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
         fig.tight_layout()
@@ -120,7 +127,7 @@ def main(argv=None):
     except (ValueError, RuntimeError) as exc:
         print(f"fig3_3_models: {exc}", file=sys.stderr)
         return 2
-    for path in plot(results, args.out):
+    for path in plot(results, args.out, shock_label(args.set, args.coupled)):
         print(path)
     w = {m: r[1] for m, r in results.items()}
     peak = max(np.abs(v).max() for v in w.values())

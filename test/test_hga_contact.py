@@ -211,15 +211,16 @@ def drive_run(g, extra, steps=200, dt_ns=5000):
 
 @pytest.fixture(scope="module")
 def drive_runs():
-    return {g: drive_run(g, HGA_ON) for g in (-400.0, -10.0)}
+    return {g: drive_run(g, HGA_ON) for g in (-1000.0, -10.0)}
 
 
 @pytest.mark.slow
 def test_large_negative_shock_opens_the_dimple_and_engages_the_limiter(drive_runs):
-    """-400 G, 0.5 ms: the disk pulls the slider (air bearing) away from the load beam faster
-    than the 1.5 gf preload can follow: the dimple opens (N = 0) and the separation reaches the
-    50 um limiter clearance (rigid limiter: s <= g0 to 1e-12 m, limiter force > 0)."""
-    _, d = drive_runs[-400.0]
+    """-1000 G, 0.5 ms: the disk pulls the slider (air bearing) away from the load beam faster
+    than the 1.5 gf preload can follow (the default HAA keeps the dimple closed at -400 G: 3 mN
+    left): the dimple opens (N = 0) and the separation reaches the 50 um limiter clearance
+    (rigid limiter: s <= g0 to 1e-12 m, limiter force > 0)."""
+    _, d = drive_runs[-1000.0]
     assert (d[:, 0] <= 0).any() and (d[:, 0] >= 0).all()
     assert (d[:, 1] > 0).any() and d[:, 2].max() <= 50e-6 + 1e-12
 
