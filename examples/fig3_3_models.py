@@ -148,8 +148,9 @@ def clearance_table(results, out_dir):
     fig = Figure(figsize=(7.0, 4.2), dpi=110)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
-    rows = ["| model | peak disk w at slider (um) | peak relative displacement (nm) | min clearance (nm) at (ms) | "
-            "dimple opened | failure |", "|---|---|---|---|---|---|"]
+    rows = ["| model | peak disk w at slider (um) | peak relative displacement (nm) | rms relative displacement "
+            "over the pulse (nm) | min clearance (nm) at (ms) | dimple opened | failure |",
+            "|---|---|---|---|---|---|---|"]
     numbers = dict(MODELS)
     for model, (_t, w, s, _run) in results.items():
         bag = Path(out_dir) / model / "bag"
@@ -157,7 +158,11 @@ def clearance_table(results, out_dir):
         ax.plot(t_c * 1e3, c * 1e9, linewidth=1.0, label=f"Case {numbers[model]} ({model})")
         summary = interface_summary(bag)
         failure = summary["failure"]
-        rows.append(f"| {numbers[model]} {model} | {np.abs(w).max() * 1e6:.1f} | {np.abs(s - w).max() * 1e9:.1f} | "
+        t_a, a = histories(bag)["shock/acceleration"]
+        during = np.interp(_t, t_a, np.abs(a)) > 0
+        rms = np.sqrt(np.mean((s - w)[during] ** 2))
+        rows.append(f"| {numbers[model]} {model} | {np.abs(w).max() * 1e6:.1f} | {np.abs(s - w).max() * 1e9:.2f} | "
+                    f"{rms * 1e9:.2f} | "
                     f"{summary['min_clearance_nm']:.2f} at {summary['min_clearance_time_ms']:.3f} | "
                     f"{summary.get('dimple_opened')} | "
                     f"{'none' if failure is None else failure['mechanism'] + ' at ' + format(failure['time_ms'], '.3f')} |")
