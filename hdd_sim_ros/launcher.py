@@ -32,7 +32,6 @@ import dataclasses
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -269,55 +268,141 @@ def verify_bag(result, bag, namespace, topics):
     return result
 
 
-def node_command(name, params_file, namespace, extra=()):
-    """argv that starts node ``name`` as its own process."""
-    ns = namespace or "/"
-    clock_topic = f"{namespace.rstrip('/')}/clock" if namespace else "/clock"
-    return [sys.executable, "-m", f"hdd_sim_ros.nodes.{name}", "--ros-args", "--params-file", str(params_file),
-            "-r", f"__ns:={ns}", "-r", f"/clock:={clock_topic}", *extra]
+def run_nodes(cfg):
+    """Every node of the run, in start order: the recorder first (it must hear step 0), the
+    participants, the clock last."""
+    return [RECORDER, *cfg.participants, CLOCK]
 
 
-def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, signals=None):
-    """Every node in its own OS process; returns when the clock finishes or the run is stopped."""
+def parse_only(text, cfg):
+    """The nodes ``--only NODE[,NODE]`` names, checked against the run (ScenarioError naming
+    the fix): known nodes of this run; the clock and the recorder together or neither (the
+    host with the clock checks the bag the recorder writes)."""
+    names = [n.strip() for n in str(text).split(",") if n.strip()]
+    nodes = run_nodes(cfg)
+    if not names:
+        raise scn.ScenarioError(f"--only: name at least one node; this run's nodes: {','.join(nodes)}")
+    for name in names:
+        if name not in nodes:
+            where = ("not in this run (lockstep_clock.participants)" if name in PARTICIPANTS else "an unknown node")
+            raise scn.ScenarioError(f"--only: {name!r} is {where}; this run's nodes: {','.join(nodes)}")
+    if (CLOCK in names) != (RECORDER in names):
+        raise scn.ScenarioError(f"--only: {CLOCK} and {RECORDER} run on the same host (the clock's host checks the "
+                                f"bag the recorder writes): name both or neither")
+    return tuple(n for n in nodes if n in names)
+
+
+SUPERVISION_PARAMS = ("result_path", "heartbeat_path")
+"""The clock's parameters that only the launcher's supervision reads (its result and heartbeat
+files): the launcher adds them to :func:`node_launches`; a launch file has no use for them."""
+
+
+def node_launches(scenario, bag, namespace, params_file, checked=None, only=None):
+    """The run's nodes as :class:`~hdd_sim_ros.launch_plan.NodeLaunch` (start order; ``only``: a
+    subset, :func:`parse_only`): the scenario as parameters file, the recorder's topics, bag and
+    acknowledgement stride, the clock's observer, ``/clock`` remapped into ``namespace``."""
+    from hdd_sim_ros.launch_plan import NodeLaunch, clock_remap
     cfg, components = checked or check(scenario)
-    cfg = dataclasses.replace(cfg, recorder=RECORDER)
+    rec = _recorder_params(scenario, components, cfg)
+    own = {RECORDER: (("bag_path", str(bag)), ("expect_topics", expected_topics(components)),
+                      ("step_topics", rec["step_topics"]), ("ack_every_steps", rec["ack_every_steps"])),
+           CLOCK: (("observers", [RECORDER]), ("recorder", RECORDER))}
+    return [NodeLaunch(name, str(params_file), namespace, own.get(name, ()), (clock_remap(namespace),),
+                       ends_run=name == CLOCK)
+            for name in run_nodes(cfg) if only is None or name in only]
+
+
+def write_launch_files(scenario, run_dir, namespace, checked=None, only=None):
+    """Write ``run_dir/params.yaml`` (the scenario, namespace-agnostic keys) and return the
+    nodes that record into ``run_dir/bag`` (``hdd-sim run --print-launch``, launch/)."""
+    params_file = Path(run_dir).resolve() / "params.yaml"
+    scn.to_params_file(scenario, params_file)
+    return node_launches(scenario, params_file.parent / "bag", namespace, params_file, checked, only)
+
+
+@dataclasses.dataclass(frozen=True)
+class ProcessPlan:
+    """What :func:`run_processes` starts: argv per node (start order), their environment, and
+    the launch folder with the clock's result and heartbeat files."""
+
+    commands: dict
+    env: dict
+    work: Path
+    result_path: Path
+    heartbeat: Path
+    step_topics: list
+
+
+def process_plan(scenario, bag, namespace, checked=None, only=None, domain_id=None):
+    """The processes of a run (writes the launch folder's params.yaml); ``domain_id``: the ROS
+    domain (default: ``ROS_DOMAIN_ID`` if set, else one of the launcher's pid)."""
+    from hdd_sim_ros.launch_plan import argv
+    cfg, components = checked or check(scenario)
     bag = Path(bag)
     work = bag.parent / f".{bag.name}.launch"
     work.mkdir(parents=True, exist_ok=True)
     params_file = work / "params.yaml"
     scn.to_params_file(scenario, params_file)
     env = dict(os.environ)
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 200 + 10))
     env["PYTHONUNBUFFERED"] = "1"
     env[FAILURE_ENV] = str(work)
     env[LAUNCHER_ENV] = str(os.getpid())
-    names = [RECORDER, *cfg.participants, CLOCK]
-    rec = _recorder_params(scenario, components, cfg)
     result_path, heartbeat = work / "clock_result.yaml", work / "clock_heartbeat"
+    supervision = dict(zip(SUPERVISION_PARAMS, (str(result_path), str(heartbeat))))
+    commands = {}
+    for node in node_launches(scenario, bag, namespace, params_file, (cfg, components), only):
+        if node.name == CLOCK:
+            node = dataclasses.replace(node, parameters=node.parameters + tuple(supervision.items()))
+        commands[node.name] = argv(node)
+    return ProcessPlan(commands, env, work, result_path, heartbeat,
+                       _recorder_params(scenario, components, cfg)["step_topics"])
+
+
+@dataclasses.dataclass(frozen=True)
+class PartResult:
+    """The outcome of a host that runs part of a run without the clock (``--only``): its nodes
+    ran until the clock's stop (ok) or one failed (named); the clock's host reports the run."""
+
+    ok: bool
+    reason: str
+    exit_code: int
+    nodes: tuple
+    wall_time_s: float
+
+
+def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, signals=None, only=None,
+                  domain_id=None):
+    """Every node in its own OS process; returns when the clock finishes or the run is stopped.
+
+    ``only`` (:func:`parse_only`): start just these nodes here, the others are started on
+    other hosts (same namespace, domain and scenario). With the clock among them the result is
+    the run's, as without ``only``; without it a :class:`PartResult`."""
+    plan = process_plan(scenario, bag, namespace, checked, only, domain_id)
     signals = signals if signals is not None else StopSignals()
     procs = {}
     wall0 = time.monotonic()
     failure = ""
     signals.immediate = False   # from here on a signal is a clean stop (_watch sees it at once)
     try:
-        for name in names:
-            extra = ()
-            if name == RECORDER:
-                extra = ("-p", f"bag_path:={bag}", "-p", f"expect_topics:=[{','.join(expected_topics(components))}]",
-                         "-p", f"step_topics:=[{','.join(rec['step_topics'])}]",
-                         "-p", f"ack_every_steps:={rec['ack_every_steps']}")
-            elif name == CLOCK:
-                extra = ("-p", f"observers:=[{RECORDER}]", "-p", f"result_path:={result_path}",
-                         "-p", f"recorder:={RECORDER}", "-p", f"heartbeat_path:={heartbeat}")
-            procs[name] = subprocess.Popen(node_command(name, params_file, namespace, extra), env=env,
-                                           stdin=subprocess.DEVNULL, start_new_session=True)
-        failure = _watch(procs, heartbeat, signals, work)
+        for name, command in plan.commands.items():
+            procs[name] = subprocess.Popen(command, env=plan.env, stdin=subprocess.DEVNULL, start_new_session=True)
+        if CLOCK in procs:
+            failure = _watch(procs, plan.heartbeat, signals, plan.work)
+        else:
+            failure = _watch_part(procs, signals, plan.work)
     finally:
-        _stop_all(procs, stop_grace_s, signals, result_path)
+        _stop_all(procs, stop_grace_s, signals, plan.result_path)
         signals.immediate = True
     wall = time.monotonic() - wall0
-    return verify_bag(_result(procs, failure, signals, result_path, bag, namespace, wall), bag, namespace,
-                      rec["step_topics"])
+    if CLOCK not in procs:
+        reason = failure or (signals.reason("?") if signals.first is not None else "")
+        code = (signals.exit_code() if signals.first is not None else EXIT_NODE_FAILED) if reason else 0
+        return PartResult(not reason, reason, code, tuple(procs), wall)
+    return verify_bag(_result(procs, failure, signals, plan.result_path, bag, namespace, wall), bag, namespace,
+                      plan.step_topics)
 
 
 def _result(procs, failure, signals, result_path, bag, namespace, wall):
@@ -418,16 +503,43 @@ def _watch(procs, heartbeat=None, signals=None, work=None):
             if text:
                 return f"node {name} failed: {text} ({_exit_text(proc)}); run stopped"
             return f"node {name} exited unexpectedly ({_exit_text(proc)}); run stopped"
-        for name, proc in procs.items():
-            if getattr(proc, "pid", None) is None or _process_state(proc.pid) != "T":
-                frozen_since.pop(name, None)
-            elif now - frozen_since.setdefault(name, now) > STOPPED_GRACE_S:
-                return f"node {name} stalled: process stopped (SIGSTOP) for {now - frozen_since[name]:.1f} s; run stopped"
+        stalled = _stalled(procs, frozen_since, now)
+        if stalled:
+            return stalled
         if heartbeat and not finished:   # a finished clock tearing down no longer beats
             stale = _stale_heartbeat(heartbeat, started)
             if stale:
                 return f"node {CLOCK} stalled: {stale}; run stopped"
         time.sleep(0.05)
+
+
+def _watch_part(procs, signals=None, work=None):
+    """Wait for a host's nodes without the clock (``--only``): "" once every one has exited 0
+    (the clock told them to stop), else why the run must stop here."""
+    frozen_since = {}
+    while True:
+        if signals is not None and signals.first is not None:
+            return signals.reason("?")
+        for name, proc in procs.items():
+            if proc.poll() is not None and proc.returncode != 0:
+                text = _failure_text(work, name)
+                return f"node {name} {'failed: ' + text if text else 'exited unexpectedly'} ({_exit_text(proc)})"
+        if all(proc.poll() is not None for proc in procs.values()):
+            return ""
+        stalled = _stalled(procs, frozen_since, time.monotonic())
+        if stalled:
+            return stalled
+        time.sleep(0.05)
+
+
+def _stalled(procs, frozen_since, now):
+    """Why a node is stalled (stopped, SIGSTOP, for more than :data:`STOPPED_GRACE_S`), or ""."""
+    for name, proc in procs.items():
+        if getattr(proc, "pid", None) is None or _process_state(proc.pid) != "T":
+            frozen_since.pop(name, None)
+        elif now - frozen_since.setdefault(name, now) > STOPPED_GRACE_S:
+            return f"node {name} stalled: process stopped (SIGSTOP) for {now - frozen_since[name]:.1f} s; run stopped"
+    return ""
 
 
 def _stale_heartbeat(path, started):

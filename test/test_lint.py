@@ -1,4 +1,5 @@
-"""The code base passes ruff (rules in ruff.toml) and every docstring example runs as written."""
+"""The code base passes ruff (rules in ruff.toml: the flake8 of the ROS package templates' ament
+tests, as ruff) and every docstring example runs as written."""
 import doctest
 import importlib
 import subprocess
@@ -13,6 +14,7 @@ DOCTESTED = sorted(".".join(path.relative_to(ROOT).with_suffix("").parts).remove
                    for path in PACKAGE.rglob("*.py") if ">>> " in path.read_text(encoding="utf-8"))
 
 
+@pytest.mark.linter
 def test_ruff_check_passes():
     proc = subprocess.run([sys.executable, "-m", "ruff", "check", "--no-cache", "--output-format", "concise", "."],
                           cwd=ROOT, capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)

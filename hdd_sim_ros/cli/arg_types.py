@@ -25,3 +25,6 @@ positive_int = _checked("a positive integer", int, lambda v: v >= 1)
 positive_float = _checked("a positive number", float, lambda v: v > 0)
 non_negative_float = _checked("a number >= 0", float, lambda v: v >= 0)
 grid_nodes = _checked(f"at least {MIN_GRID_NODES} nodes per side", int, lambda v: v >= MIN_GRID_NODES)
+ROS_DOMAIN_IDS = range(0, 233)
+"""Domain ids a ROS 2 (Fast DDS) participant accepts: 0..232."""
+domain_id = _checked("a ROS domain id 0..232", int, lambda v: v in ROS_DOMAIN_IDS)

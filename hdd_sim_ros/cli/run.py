@@ -7,6 +7,17 @@ peaks (peak |displacement| in m per output DOF), peaks_rad (slopes and rotations
 reason, exit_code.
 
 A run is ok only when the bag holds every step the clock finished on every per-step topic.
+
+Several hosts: ``--only NODE[,NODE]`` starts just those nodes here; the others are started on
+other hosts with the same scenario, ``--set`` values, ``--namespace`` and ``--domain-id`` (one
+``hdd-sim run ... --only ...`` per host, or the node by hand: ``shock_generator --ros-args
+--params-file PARAMS -r __ns:=NS -r /clock:=NS/clock`` with ``ROS_DOMAIN_ID`` set). The clock
+waits for every participant (``lockstep_clock.start_timeout_s``); the host with the clock and
+the recorder reports the run and checks the bag; the others report their nodes.
+
+``--print-launch`` starts nothing: it writes ``launch.xml`` (ROS 2 XML launch file: the nodes
+this command would start, ``ros2 launch launch.xml [namespace:=NS]``) and ``params.yaml`` (the
+resolved scenario) into the run folder and prints the launch file.
 SIGINT (Ctrl-C), SIGTERM and SIGHUP stop every node, close the bag and print the summary; a
 second Ctrl-C forces the stop (the recorder still closes the bag; a third kills it too).
 
@@ -27,6 +38,7 @@ import time
 from pathlib import Path
 
 from hdd_sim_ros import launcher
+from hdd_sim_ros.cli.arg_types import domain_id
 from hdd_sim_ros.interface_analysis import interface_lines
 from hdd_sim_ros import scenario as scn
 
@@ -34,6 +46,14 @@ from hdd_sim_ros import scenario as scn
 def add_arguments(parser):
     parser.add_argument("scenario", help="scenario YAML (ROS parameters file), e.g. config/scenarios/default_shock.yaml")
     add_run_options(parser)
+    parser.add_argument("--only", metavar="NODE[,NODE]",
+                        help="start only these nodes here (the rest on other hosts: same scenario, --set, "
+                             "--namespace and --domain-id); lockstep_clock and bag_recorder go together")
+    parser.add_argument("--domain-id", type=domain_id, default=None, metavar="N",
+                        help="ROS_DOMAIN_ID of the nodes (default: $ROS_DOMAIN_ID, else one of this process)")
+    parser.add_argument("--print-launch", action="store_true",
+                        help="write launch.xml and params.yaml into the run folder, print the launch file, "
+                             "start nothing")
 
 
 def add_run_options(parser, layout="processes", set_help="override a scenario value, e.g. "
@@ -58,18 +78,31 @@ def main(args):
 
 
 def _run(args, signals):
+    only = getattr(args, "only", None)   # hdd-sim opshock passes the graph options only
+    domain = getattr(args, "domain_id", None)
     try:
         scenario = scn.apply_overrides(scn.load(args.scenario), args.set)
         checked = launcher.check(scenario)
+        if only is not None:
+            only = launcher.parse_only(only, checked[0])
+            _check_split(args, domain)
         bag = Path(args.bag) if args.bag else Path("bags") / f"{Path(args.scenario).stem}_{time.strftime('%Y%m%d_%H%M%S')}_{os.getpid()}"
         bag = launcher.prepare_bag_dir(bag)
     except ValueError as exc:
         print(f"hdd-sim run: {exc}", file=sys.stderr)
         return 2
     namespace = args.namespace if args.namespace is not None else f"/hdd_{os.getpid()}"
-    print(f"hdd-sim run: layout {args.layout}, namespace {namespace or '/'}, bag {bag}", file=sys.stderr)
-    run = launcher.run_single if args.layout == "single" else launcher.run_processes
-    result = run(scenario, bag / "bag", namespace, checked=checked, signals=signals)
+    if getattr(args, "print_launch", False):
+        return _print_launch(args, scenario, checked, bag, namespace, only)
+    here = f", only {','.join(only)}" if only else ""
+    print(f"hdd-sim run: layout {args.layout}, namespace {namespace or '/'}{here}, bag {bag}", file=sys.stderr)
+    if args.layout == "single":
+        result = launcher.run_single(scenario, bag / "bag", namespace, checked=checked, signals=signals)
+    else:
+        result = launcher.run_processes(scenario, bag / "bag", namespace, checked=checked, signals=signals, only=only,
+                                        domain_id=domain)
+    if isinstance(result, launcher.PartResult):
+        return _report_part(args, result, namespace)
     signals.immediate = False   # the summary is printed whatever comes now
     scn.to_yaml(scenario, bag / "scenario.yaml")
     out = {"ok": result.ok, "reason": result.reason, "exit_code": 0 if result.ok else (result.exit_code or 1),
@@ -109,3 +142,44 @@ def _run(args, signals):
         if "interface" in out:
             print(interface_lines(out["interface"]))
     return out["exit_code"]
+
+
+def _check_split(args, domain):
+    """A run split over hosts needs the same namespace and domain on every host, and DDS."""
+    if args.layout != "processes":
+        raise scn.ScenarioError("--only: needs --layout processes (the single layout has no DDS between hosts)")
+    if args.namespace is None:
+        raise scn.ScenarioError("--namespace: required with --only (every host of the run uses the same one), "
+                                "e.g. --namespace /run1")
+    if domain is None and "ROS_DOMAIN_ID" not in os.environ and not getattr(args, "print_launch", False):
+        raise scn.ScenarioError("--domain-id: required with --only unless ROS_DOMAIN_ID is set (every host of the "
+                                "run uses the same domain), e.g. --domain-id 42")
+
+
+def _print_launch(args, scenario, checked, run_dir, namespace, only):
+    """Write launch.xml and params.yaml into ``run_dir``; print the launch file."""
+    from hdd_sim_ros.launch_plan import to_xml
+    nodes = launcher.write_launch_files(scenario, run_dir, namespace, checked, only)
+    header = (f"Written by hdd-sim run (print-launch) for {args.scenario}: the nodes hdd-sim run starts for it "
+              f"(processes layout), recording into {Path(run_dir).resolve() / 'bag'}. Start with: ros2 launch "
+              f"{Path(run_dir).resolve() / 'launch.xml'} [namespace:=NS]; every host of a run uses the same "
+              f"ROS_DOMAIN_ID.")
+    text = to_xml(nodes, namespace, nodes[0].params_file, header)
+    (Path(run_dir) / "launch.xml").write_text(text)
+    print(text, end="")
+    print(f"hdd-sim run: wrote {Path(run_dir) / 'launch.xml'} and {nodes[0].params_file}", file=sys.stderr)
+    return 0
+
+
+def _report_part(args, result, namespace):
+    """The summary of a host without the clock (``--only``): its nodes, ok or the failure."""
+    out = {"ok": result.ok, "reason": result.reason, "exit_code": result.exit_code, "nodes": list(result.nodes),
+           "namespace": namespace, "wall_time_s": result.wall_time_s, "layout": args.layout}
+    if args.json:
+        print(json.dumps(out))
+    elif result.ok:
+        print(f"ok: {', '.join(result.nodes)} ran their part of the run in {namespace or '/'} "
+              f"({result.wall_time_s:.2f} s); the clock's host reports the run")
+    else:
+        print(f"FAILED: {result.reason} (exit code {result.exit_code})")
+    return result.exit_code
