@@ -576,7 +576,7 @@ def _wait_until(condition, timeout_s, signals, forced_after):
 def _stop_all(procs, grace_s, signals=None, result_path=None):
     """Stop every node (module docstring, point 3) and reap it; never leaves one running."""
     def alive(names):
-        return [n for n in names if procs[n].poll() is None]
+        return [n for n in names if n in procs and procs[n].poll() is None]
 
     def soft(names):
         for name in alive(names):
