@@ -1,4 +1,5 @@
-"""The package builds with colcon and every installed executable answers ``--help``.
+"""The package builds with colcon, every installed executable answers ``--help``, and
+``colcon test`` runs the package's linters clean.
 
 This reproduces what a ROS 2 user does with the repository::
 
@@ -6,6 +7,10 @@ This reproduces what a ROS 2 user does with the repository::
     colcon build --base-paths src
     source install/setup.bash
     ros2 run hdd_sim_ros <node> --help
+    colcon test --base-paths src --pytest-args -m linter && colcon test-result --verbose
+
+(``-m linter``: the tests the ROS package templates run, flake8/pep257/copyright, here
+through ruff, and the package.xml check; the whole suite is ``bootstrap.py test``.)
 
 without a ROS installation: colcon runs from this interpreter's environment
 (``sys.executable -m colcon``, or the ``colcon`` script next to it), the checkout
@@ -134,6 +139,39 @@ def test_installed_package_is_imported_from_the_install_space(workspace):
     imported = Path(proc.stdout.strip()).resolve()
     assert imported.is_relative_to(workspace.site_packages.resolve()), (
         f"{PACKAGE} was imported from {imported}, not from the install space {workspace.site_packages}")
+
+
+@pytest.mark.slow
+def test_launch_file_and_license_are_installed(workspace):
+    workspace.require_build()
+    share = workspace.prefix / "share" / PACKAGE
+    assert (share / "launch" / "hdd_sim.launch.py").is_file(), "setup.py data_files must install launch/"
+    assert (share / "LICENSE").is_file()
+
+
+@pytest.mark.slow
+def test_colcon_test_runs_the_linters_clean(workspace):
+    """``colcon test`` on the package with the linter selection: every linter ran and passed
+    (the junit file colcon leaves counts them; ``colcon test-result`` agrees)."""
+    import xml.etree.ElementTree as ET
+    workspace.require_build()
+    cmd = colcon_command() + ["test", "--base-paths", "src", "--pytest-args", "-m", "linter"]
+    proc = subprocess.run(cmd, cwd=workspace.root, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S,
+                          stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, f"{' '.join(cmd)} exited {proc.returncode}:\n{tail(proc.stdout + proc.stderr)}"
+    junit = workspace.root / "build" / PACKAGE / "pytest.xml"
+    assert junit.is_file(), f"colcon test left no {junit}:\n{tail(proc.stdout)}"
+    suite = ET.parse(junit).getroot()
+    suite = suite if suite.tag == "testsuite" else suite.find("testsuite")
+    counts = {k: int(suite.get(k)) for k in ("tests", "failures", "errors", "skipped")}
+    failed = [f"{case.get('classname')}.{case.get('name')}: {(bad.get('message') or '')[:500]}"
+              for case in suite.iter("testcase") for bad in case if bad.tag in ("failure", "error", "skipped")]
+    assert counts["tests"] >= 10 and not failed, (counts, failed)
+    names = {case.get("classname").split(".")[-1] for case in suite.iter("testcase")}
+    assert {"test_lint", "test_pep257", "test_copyright", "test_package_xml"} <= names, names
+    result = subprocess.run(colcon_command() + ["test-result", "--verbose"], cwd=workspace.root, capture_output=True,
+                            text=True, timeout=HELP_TIMEOUT_S, stdin=subprocess.DEVNULL)
+    assert result.returncode == 0, tail(result.stdout + result.stderr)
 
 
 @pytest.mark.slow

@@ -4,10 +4,11 @@ The imports are read from the sources (``ast``), so the list cannot drift: a new
 fails here until package.xml has its key (or, for a PyPI-only distribution, until
 requirements.txt pins it and package.xml's comment names it); a dependency nothing imports
 any more fails too. Scopes: ``setup.py`` -> build tool; the package and ``launch/`` -> exec;
-``test/`` and the ``examples/`` the tests run -> test (or exec); ``python -m MODULE`` in a
-test counts as an import of MODULE (ruff, colcon).
+``test/`` and the ``examples/`` the tests run -> test (or exec); ``[sys.executable, "-m", MODULE]`` in
+a test counts as an import of MODULE (ruff, colcon).
 """
 import ast
+import functools
 import re
 import sys
 import xml.etree.ElementTree as ET
@@ -59,7 +60,8 @@ DEPEND_TAGS = {
 LOCAL_DIRS = ("test", "examples", "bench", "tools")
 """Folders whose modules import each other by file name (on sys.path in tests and scripts)."""
 
-RUN_AS_MODULE = re.compile(r"""["']-m["']\s*,\s*["']([A-Za-z_][\w.]*)["']""")
+RUN_AS_MODULE = re.compile(r"""sys\.executable\s*,\s*["']-m["']\s*,\s*["']([A-Za-z_][\w.]*)["']""")
+"""``[sys.executable, "-m", MODULE, ...]``: a module a test runs in a subprocess."""
 
 
 def _sources(scope):
@@ -75,6 +77,7 @@ def _local_modules():
     return names
 
 
+@functools.lru_cache(maxsize=None)
 def imported(scope):
     """{top-level module: first file importing it} of the third-party imports of ``scope``."""
     local = _local_modules()

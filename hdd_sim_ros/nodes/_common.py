@@ -15,9 +15,12 @@ from hdd_sim_ros.lockstep.ros_bus import RosBus
 
 DDS_TRANSPORTS = "UDPv4"
 """Fast DDS transports of the project's nodes unless ``FASTDDS_BUILTIN_TRANSPORTS`` is set:
-UDP loopback only. Against the default (shared memory + UDP) it is as fast or faster per
-lockstep step (bench/lockstep_overhead.py: ~1.0 vs ~1.0-2.1 ms median, steadier) and leaves
-no /dev/shm segments behind when a node is killed; other ROS tools still connect over UDP."""
+UDPv4 only, without shared memory. UDP runs on every interface, loopback between the
+processes of one host and the network between hosts (multicast discovery as by default;
+test/test_hosts.py runs one graph over three network namespaces on a bridge). On one host
+it is as fast or faster per lockstep step than the default (shared memory + UDP;
+bench/lockstep_overhead.py: ~1.0 vs ~1.0-2.1 ms median, steadier) and leaves no /dev/shm
+segments behind when a node is killed; other ROS tools still connect over UDP."""
 
 SHUTDOWN_WATCHDOG_S = 5.0
 """Longest a node's ROS teardown may take before the process is ended (exit code 1)."""
