@@ -23,6 +23,13 @@ Supervision (processes layout):
    ``128 + signal``; a second signal (Ctrl-C again) kills all nodes but the recorder at once (the recorder
    still closes the bag within the grace; a third signal kills it too).
 
+The processes it starts are :func:`process_plan`'s, made from :func:`node_launches`: the
+same node plan the launch files are written from (``hdd-sim run --print-launch``,
+``launch/hdd_sim.launch.py``; :mod:`hdd_sim_ros.launch_plan`). ``only`` starts a subset here
+(a run split over hosts, the others started elsewhere in the same namespace and domain): with
+the clock, this launcher supervises and reports the run as usual; without it, it watches its
+own nodes until the clock's stop ends them (:class:`PartResult`).
+
 After either layout the launcher counts the bag's messages per per-step topic against the
 clock's steps (:func:`hdd_sim_ros.bag.completeness.check_bag`): a run is ``ok`` only if the
 bag holds every step; otherwise it fails with :data:`~hdd_sim_ros.lockstep.clock.EXIT_BAG_INCOMPLETE`
