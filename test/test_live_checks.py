@@ -33,6 +33,14 @@ def test_far_ahead_stamp_is_rejected_and_later_samples_still_accepted():
     assert len(buf) == 20 and buf.acceleration_at(15 * US) == pytest.approx(15.0)
 
 
+def test_a_first_sample_far_ahead_of_the_stream_is_dropped_and_the_stream_re_anchored():
+    buf = LiveSampleBuffer(1e4, max_ahead_s=1.0)
+    assert buf.add(2000.0, 77.0) is None            # nothing to compare the first one with
+    _stream(buf, range(10))                          # the stream is 1000 s behind it
+    assert buf.dropped_anchors == [2000.0] and len(buf) == 10
+    assert buf.acceleration_at(0.0) == pytest.approx(0.0) and buf.acceleration_at(8 * US) == pytest.approx(8.0)
+
+
 def test_far_ahead_allows_the_wall_time_the_stream_was_quiet():
     buf = LiveSampleBuffer(1e4, max_ahead_s=1.0)
     assert buf.add(1000.0, 0.0, received_s=50.0) is None
@@ -149,6 +157,15 @@ def test_second_publishers_samples_are_rejected_and_it_is_reported_with_its_gid(
     rejected = [s for s in statuses if s[2].startswith("live sample rejected")]
     assert len(rejected) == 1 and INTRUDER in rejected[0][2] and "one publisher per run" in rejected[0][2]
     assert participant.live.buffer.acceleration_at(5 * US) == pytest.approx(5.0)
+
+
+def test_a_bad_first_sample_is_reported_and_the_stream_used_from_the_next():
+    participant, bus = _shock()
+    bus.callback(_imu(0, sec=2000, value=50.0), LAB)   # 1000 s ahead of what follows
+    _send(bus, range(6))
+    assert participant.live.accepted == 6 and participant.live.rejected == 1
+    assert [s[1] for s in bus.statuses() if s[0] == DiagnosticStatus.WARN] == ["bad_first_sample"]
+    assert participant.live.buffer.acceleration_at(4 * US) == pytest.approx(4.0)
 
 
 def test_invalid_nanosec_is_reported_and_not_used():

@@ -123,11 +123,17 @@ class LiveInput:
             self._reject(str(exc), "invalid_stamp", **where)
             return
         value = getattr(msg.linear_acceleration, self.cfg["live_axis"])
-        gaps = self.buffer.gaps_seen
+        gaps, dropped = self.buffer.gaps_seen, len(self.buffer.dropped_anchors)
         reason = self.buffer.add(stamp_s, value, received_s)
         if reason is not None:
             self._reject(reason, "bad_sample", value_m_s2=value, **where)
             return
+        if len(self.buffer.dropped_anchors) > dropped:
+            bad = self.buffer.dropped_anchors[-1]
+            self.accepted -= 1
+            self._reject(f"the first sample's stamp {bad!r} s is {bad - stamp_s:.6g} s after the next one's "
+                         f"({stamp_s!r} s), more than live_max_ahead_s: that first sample is dropped and the "
+                         "stream starts again from this one", "bad_first_sample", **where)
         self.accepted += 1
         self._last_accepted_at = received_s
         if self.owner is None:

@@ -134,7 +134,10 @@ class LiveSampleBuffer:
         A sample stamped more than this many seconds after the previous accepted one (plus
         the wall time between their arrivals, when :meth:`add` is given ``received_s``) is
         rejected as far ahead of the stream: a corrupted stamp or a clock jump. It does not
-        become the reference for later samples. None (default): no limit.
+        become the reference for later samples. The first sample has nothing before it: if
+        the next one is stamped more than this *before* it, the first was the bad one; it is
+        dropped (its stamp appended to :attr:`dropped_anchors`) and the stream re-anchored
+        on the new sample. None (default): no limit.
     max_gap_s : float or None, optional
         Accepted samples further apart than this (s) leave a :class:`LiveGap`; 0 means
         :data:`AUTO_GAP_FACTOR` times the stream's typical interval. None (default): no
@@ -187,6 +190,9 @@ class LiveSampleBuffer:
         the samples around them)."""
         self.gaps_seen = 0
         """Gaps seen since the start (never decreases)."""
+        self.dropped_anchors: list[float] = []
+        """Stamps of first samples dropped because the stream behind them proved them far
+        ahead (see ``max_ahead_s``)."""
         self._max_abs = limit
         self._start = start_time(start_s, owner)
         self._max_samples = int(max_samples)
@@ -266,6 +272,12 @@ class LiveSampleBuffer:
                 f"{self._max_abs!r}; sample ignored (sensor overload or wrong "
                 "unit? values must be in m/s^2)"
             )
+        if self._anchor_far_ahead_of(stamp, received_s):
+            self.dropped_anchors.append(self._last_stamp)
+            self._first_stamp = self._last_stamp = self._last_received = None
+            self._t.clear()
+            self._a.clear()
+            self._head = 0
         if self._last_stamp is not None and stamp <= self._last_stamp:
             return (
                 f"stamp_s {stamp!r} is not later than the previous accepted "
@@ -302,6 +314,16 @@ class LiveSampleBuffer:
         self._t.append(t)
         self._a.append(accel)
         return None
+
+    def _anchor_far_ahead_of(self, stamp: float, received_s: float | None) -> bool:
+        """Whether the only sample accepted so far is stamped more than ``max_ahead_s`` (plus
+        the wall time since it arrived) after ``stamp``: then it, not the stream, is wrong."""
+        if self._max_ahead is None or self._first_stamp is None or len(self._t) != 1:
+            return False
+        wall = 0.0
+        if received_s is not None and self._last_received is not None:
+            wall = max(0.0, float(received_s) - self._last_received)
+        return self._last_stamp - stamp > self._max_ahead + wall
 
     def gap_limit_s(self) -> float | None:
         """The widest interval that is not a gap now (s), or None when gaps are not checked
