@@ -356,3 +356,19 @@ def test_slider_step_converges_at_the_noise_floor(femto17, monkeypatch):
     with pytest.raises(FilmStepFailed, match="did not converge") as info:
         run(4)
     assert info.value.dt_s == 0.1e-6 and len(info.value.theta) == 3
+
+
+def test_shear_force_derivative_is_the_derivative_of_the_shear_force():
+    """``ForceBalance.shear_force_derivative`` (the film's Jacobian of the shear moment, exact
+    because the gap is linear in the attitude) against central differences of
+    ``shear_force`` on the femto (17 x 17, steady flight): 1e-6 of the largest entry."""
+    from hdd_sim_ros.core.airbearing.dynamics.film import TransientFilm
+    case = load_case(ROOT / "config/sliders/femto_multidepth.yaml")
+    r = fly_case(case, grid=(17, 17), scheme="tvd", grid_options={})
+    film = TransientFilm(case.geometry, case.conditions, r, scheme="tvd")
+    theta, b = np.array([r.fh_m, r.pitch_rad, r.roll_rad]), film.balance
+    exact = b.shear_force_derivative(film.P, theta)
+    steps = (1e-12, 1e-9, 1e-9)
+    fd = np.column_stack([(np.subtract(b.shear_force(film.P, theta + e), b.shear_force(film.P, theta - e)))
+                          / (2 * h) for h, e in zip(steps, np.diag(steps))])
+    assert np.abs(exact - fd).max() < 1e-6 * np.abs(exact).max()

@@ -255,23 +255,9 @@ class TransientFilm:
 
     def _shear_derivative(self, theta, P) -> np.ndarray:
         """(3, 3) d loads/d theta of the shear moment (slider thickness times the ABS shear
-        force) at fixed pressure, by forward differences (steps 1e-6 of the attitude's
-        scale, fh at least 1 nm)."""
-        g, t = self.grid, self.balance.thickness
-
-        def moments(th):
-            fx, fy = self.balance.shear_force(P, th)
-            return np.array([0.0, -t * fx, -t * fy])
-
-        scale = max(float(theta[0]), 1e-9)
-        steps = 1e-6 * np.array([scale, scale / g.length_m, scale / g.width_m])
-        base = moments(theta)
-        out = np.zeros((3, 3))
-        for k in range(3):
-            th = theta.copy()
-            th[k] += steps[k]
-            out[:, k] = (moments(th) - base) / steps[k]
-        return out
+        force) at fixed pressure."""
+        d = self.balance.shear_force_derivative(P, theta)
+        return np.vstack([np.zeros(3), -self.balance.thickness * d])
 
     def commit(self) -> FilmLoads:
         """Keep the last trial as the new time level; returns its loads."""

@@ -70,18 +70,33 @@ class ForceBalance:
 
     def shear_force(self, P, theta):
         """ABS shear force (Fx, Fy) on the slider (N): Couette + Poiseuille."""
+        h, slip, dpdx, dpdy = self._shear_terms(P, theta)
+        mu = self.setup.viscosity_pa_s
+        tx = mu * self.Un / (h + slip) - 0.5 * h * dpdx
+        ty = mu * self.Vn / (h + slip) - 0.5 * h * dpdy
+        return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
+
+    def shear_force_derivative(self, P, theta) -> np.ndarray:
+        """(2, 3) d(Fx, Fy)/d(fh, pitch, roll) of :meth:`shear_force` at fixed pressure
+        (exact: the node gap is linear in the attitude)."""
+        g = self.g
+        h, slip, dpdx, dpdy = self._shear_terms(P, theta)
+        mu = self.setup.viscosity_pa_s
+        dtx = (-mu * self.Un / (h + slip) ** 2 - 0.5 * dpdx) * self.area
+        dty = (-mu * self.Vn / (h + slip) ** 2 - 0.5 * dpdy) * self.area
+        arm_x = (g.length_m - g.x_m)[None, :]
+        arm_y = -(g.y_m - 0.5 * g.width_m)[:, None]
+        return np.array([[d.sum(), (d * arm_x).sum(), (d * arm_y).sum()] for d in (dtx, dty)])
+
+    def _shear_terms(self, P, theta):
+        """Node gap, slip length, dp/dx and dp/dy (0 on a 1-D grid) of the shear force."""
         g, st = self.g, self.setup
         h = st.sampling.node_gap_m(*theta)
         p = P.reshape(g.ny, g.nx) * st.ambient_pa
-        mu = st.viscosity_pa_s
         slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / P.reshape(h.shape)
         dpdx = np.gradient(p, g.x_m, axis=1)
-        tx = mu * self.Un / (h + slip) - 0.5 * h * dpdx
-        if g.one_d:
-            ty = mu * self.Vn / (h + slip)
-        else:
-            ty = mu * self.Vn / (h + slip) - 0.5 * h * np.gradient(p, g.y_m, axis=0)
-        return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
+        dpdy = 0.0 if g.one_d else np.gradient(p, g.y_m, axis=0)
+        return h, slip, dpdx, dpdy
 
 
 @dataclass(frozen=True, eq=False)
