@@ -139,6 +139,8 @@ def check(scenario):
     Returns ``(clock config, {participant name: component})``: the components are built
     (models loaded) once here and reused by the single layout.
     """
+    from hdd_sim_ros.schemas import check_sections
+    check_sections(scenario)   # no unknown section, and every section's values typed and in range
     cfg, _ = clock_config(scn.section(scenario, CLOCK))
     unknown = [n for n in cfg.participants if n not in PARTICIPANTS]
     if unknown:

@@ -87,7 +87,7 @@ def test_unknown_model_name_lists_the_valid_models(coarse):
 def test_unknown_config_key_lists_the_valid_keys():
     raw = yaml.safe_load(DRIVE.read_text())
     raw["disk"]["thicknes_m"] = 1e-3
-    with pytest.raises(ValueError, match=r"unknown key\(s\) thicknes_m in disk; valid keys: .*thickness_m"):
+    with pytest.raises(ValueError, match=r"disk.thicknes_m: unknown key; valid: .*thickness_m"):
         load_drive_config(raw)
 
 
@@ -100,5 +100,5 @@ def test_master_count_below_the_interface_dofs_is_rejected(coarse):
 
 def test_override_with_a_misspelt_key_names_the_valid_keys():
     raw = yaml.safe_load(DRIVE.read_text())
-    with pytest.raises(ValueError, match=r"unknown key\(s\) rmp in disk; valid keys: .*rpm"):
+    with pytest.raises(ValueError, match=r"disk.rmp: unknown key; valid: .*rpm"):
         load_drive_config(apply_overrides(raw, ["disk.rmp=7200"]))

@@ -220,13 +220,13 @@ def _edit(path, value):
     (("rails", 1, "polygon_mm"), [[0.1, 0.1], [0.2, 0.1]], ["rails[1]", ">= 3 vertices"]),
     (("rails", 1, "polygon_mm"), [[0.1, 0.1], [0.9, 0.1], [0.2, 0.3]], ["rails[1]", "outside the slider"]),
     (("rails", 2, "depth_um"), -0.1, ["rails[2]", "depth", ">= 0"]),
-    (("slider", "length_mm"), 0.0, ["slider.length_m", "positive"]),
-    (("slider", "thickness_mm"), -1.0, ["slider.thickness_m", "positive"]),
-    (("slider", "taper_length_mm"), 1.0, ["taper_length", "exceeds"]),
+    (("slider", "length_mm"), 0.0, ["slider.length_mm: must be > 0"]),   # the file's name and unit
+    (("slider", "thickness_mm"), -1.0, ["slider.thickness_mm: must be > 0"]),
+    (("slider", "taper_length_mm"), 1.0, ["slider.taper_length_mm", "exceeds", "mm"]),
     (("slider", "lenght_mm"), 1.0, ["lenght_mm", "unknown", "length_mm"]),
-    (("operating", "rpm"), KeyError, ["operating.rpm", "required"]),
+    (("operating", "rpm"), KeyError, ["operating.rpm", "missing"]),
     (("operating", "slip"), "second", ["operating.slip", "fukui_kaneko"]),
-    (("operating", "shear_moment"), "yes", ["operating.shear_moment", "boolean"]),
+    (("operating", "shear_moment"), "yes", ["operating.shear_moment", "true or false"]),
     (("rails", 0, "plane_depths_um"), [0, 0, 0], ["rails[0]", "exactly one"]),
 ])
 def test_bad_design_is_rejected_naming_the_field(path, value, words):
@@ -237,7 +237,7 @@ def test_bad_design_is_rejected_naming_the_field(path, value, words):
 
 
 def test_unknown_override_key_lists_valid_keys():
-    with pytest.raises(ValueError, match="operating.rmp.*valid keys here: rpm"):
+    with pytest.raises(ValueError, match="operating.rmp: unknown key; valid: rpm"):
         load_slider(SLIDERS / "femto_multidepth.yaml", {"operating.rmp": 1})
 
 

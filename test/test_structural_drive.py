@@ -152,8 +152,8 @@ def test_top_ramp_caps_the_disk_at_the_ramp_node(tmp_path, cache_dir):
 @pytest.mark.parametrize("params, needles", [
     ({"drive_model": "fulll"}, ("structural_integrator.drive_model", "disk, disk_support, actuator, full")),
     ({"drive_path": "config/drives/no_such_drive.yaml"}, ("structural_integrator.drive_path", "no_such_drive.yaml")),
-    ({"drive.disk.rmp": 7200}, ("structural_integrator.drive", "rmp", "valid keys", "rpm")),
-    ({"drive.diskk.rpm": 7200}, ("structural_integrator.drive.diskk.rpm", "no section 'diskk'")),
+    ({"drive.disk.rmp": 7200}, ("structural_integrator.drive.disk.rmp", "drive_2p5in.yaml", "unknown key; valid:", "rpm")),
+    ({"drive.diskk.rpm": 7200}, ("structural_integrator.drive.diskk.rpm", "diskk: unknown section; valid: disk")),
     ({"drive.reduction.haa": -3}, ("structural_integrator.drive", "reduction.haa", ">= 0")),
     ({"contact_dof": "disk_edge"}, ("structural_integrator.contact_dof", "disk_at_ramp")),
     ({"output_dofs": ["slider"]}, ("structural_integrator.output_dofs", "slider_uz")),

@@ -24,18 +24,10 @@ def add_arguments(parser):
 
 def run_modes(path, model="full", settings=(), count=30):
     """The JSON-able result of ``hdd-sim modes`` (see module docstring); ValueError on bad input."""
-    import yaml
-
-    from hdd_sim_ros.core.structure.drive import apply_overrides, build_drive, load_drive_config
+    from hdd_sim_ros.core.structure.drive import build_drive, load_drive_file
     from hdd_sim_ros.core.structure.modes import drive_modes
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"drive file {str(path)!r} does not exist")
-    try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: not valid YAML ({exc})") from None
-    config = load_drive_config(apply_overrides(raw, settings))
+    config = load_drive_file(path, settings)
     drive = build_drive(config, model)
     modes = drive_modes(drive.system, min(count, drive.model.n - 2))
     disk = {k: getattr(config.disk, k) for k in DISK_KEYS}

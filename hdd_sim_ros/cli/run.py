@@ -64,7 +64,7 @@ def _run(args, signals):
         bag = Path(args.bag) if args.bag else Path("bags") / f"{Path(args.scenario).stem}_{time.strftime('%Y%m%d_%H%M%S')}_{os.getpid()}"
         bag = launcher.prepare_bag_dir(bag)
     except ValueError as exc:
-        print(f"hdd-sim run: {exc}", file=sys.stderr)
+        print(f"hdd-sim run: {scn.locate(exc, args.scenario, args.set)}", file=sys.stderr)
         return 2
     namespace = args.namespace if args.namespace is not None else f"/hdd_{os.getpid()}"
     print(f"hdd-sim run: layout {args.layout}, namespace {namespace or '/'}, bag {bag}", file=sys.stderr)

@@ -1,18 +1,15 @@
 """Drive models I-IV in a scenario: the ``model: drive`` branch of the structural participant.
 
-:func:`load_drive_spec` reads ``drive_path`` (YAML), applies the ``drive.<key>`` overrides one
-at a time and validates the result with
-:func:`hdd_sim_ros.core.structure.drive.load_drive_config`; ``drive_model`` must be a key of
+:func:`load_drive_spec` reads ``drive_path`` with the ``drive.<key>`` overrides applied and
+validated (:func:`hdd_sim_ros.core.structure.drive.load_drive_file`, the one dialect of
+:mod:`hdd_sim_ros.core.config`); ``drive_model`` must be a key of
 :data:`~hdd_sim_ros.core.structure.drive.MODELS`. Cheap: nothing is built or flown, so the
 launcher's check and the node can both construct the participant. Building the plant (and
 its cache) is :func:`hdd_sim_ros.core.coupled.drive_plant.build_plant`.
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
-
-import yaml
 
 from hdd_sim_ros.core.coupled.drive_plant import DriveSpec
 from hdd_sim_ros.core.structure import drive as drive_mod
@@ -50,26 +47,14 @@ def load_drive_spec(cfg) -> DriveSpec:
         raise ScenarioError(f"{SECTION}.drive_model: {cfg['drive_model']!r} is not one of "
                             f"{', '.join(drive_mod.MODELS)}")
     path = resolve_drive_path(cfg["drive_path"] or DEFAULT_DRIVE)
+    settings = {k.removeprefix(PREFIX): cfg[k] for k in sorted(cfg) if k.startswith(PREFIX)}
     try:
-        raw = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ScenarioError(f"{SECTION}.drive_path: cannot read {path} ({exc.strerror}); give a drive YAML "
-                            f"such as {DEFAULT_DRIVE}") from None
-    except yaml.YAMLError as exc:
-        raise ScenarioError(f"{SECTION}.drive_path: {path} is not valid YAML: {exc}") from None
-    if not isinstance(raw, dict):
-        raise ScenarioError(f"{SECTION}.drive_path: {path} must hold a mapping of drive sections "
-                            f"({', '.join(drive_mod.SECTIONS)})")
-    for key in sorted(k for k in cfg if k.startswith(PREFIX)):
-        dotted = key.removeprefix(PREFIX)
-        try:
-            raw = drive_mod.apply_overrides(raw, [f"{dotted}={json.dumps(cfg[key])}"])
-        except ValueError as exc:
-            raise ScenarioError(f"{SECTION}.{key}: {exc}") from None
-    try:
-        config = drive_mod.load_drive_config(raw)
+        config = drive_mod.load_drive_file(path, settings)
     except ValueError as exc:
-        keys = [k for k in cfg if k.startswith(PREFIX)]
-        hint = f" (after the overrides {', '.join(keys)})" if keys else ""
-        raise ScenarioError(f"{SECTION}.drive: {path}{hint}: {exc}") from None
+        field = getattr(exc, "field", None) or ""
+        given = [k for k in settings if field and (k == field or k.startswith(field + ".") or field.startswith(k + "."))]
+        if given:   # the scenario's drive.<key> gave it: name that
+            key = f"{SECTION}.{PREFIX}{given[0]}"
+            raise ScenarioError(f"{key}: {exc}", key) from None
+        raise ScenarioError(f"{SECTION}.drive_path: {exc}", f"{SECTION}.drive_path") from None
     return DriveSpec(config, cfg["drive_model"], float(cfg["ramp_angle_rad"]), path)

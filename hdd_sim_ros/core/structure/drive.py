@@ -55,6 +55,7 @@ from typing import Mapping
 import numpy as np
 import scipy.sparse as sp
 
+from hdd_sim_ros.core.config import ConfigError, Section, apply_assignments, fields_of_dataclass, read_yaml
 from hdd_sim_ros.core.structure.assembly import AssembledSystem, assemble
 from hdd_sim_ros.core.structure.bearings import BearingParams, ball_bearing_coupling, fdb_coupling, spring_coupling
 from hdd_sim_ros.core.structure.component import Component
@@ -64,7 +65,7 @@ from hdd_sim_ros.core.structure.guyan import guyan_reduce, select_masters
 from hdd_sim_ros.core.structure.ties import RIGID_KINDS, fix, nodal_tie, rigid_tie
 
 __all__ = ["DriveConfig", "DriveModel", "MODELS", "AirBearingStandIn", "DimpleSection", "load_drive_config",
-           "build_drive", "apply_overrides"]
+           "build_drive", "apply_overrides", "load_drive_file"]
 
 ROTATING_PARTS = ("hub", "sleeve", "haa")
 """Parts that turn with the disk (hub) or swing with the actuator (sleeve, HAA)."""
@@ -218,12 +219,10 @@ def _section(raw, path):
 
 
 def _dataclass_from(cls, values: Mapping, where: str):
-    """``cls(**values)`` with nested Material / RayleighDamping dicts and lists -> tuples."""
+    """``cls(**values)`` with nested Material / RayleighDamping dicts and lists -> tuples; the
+    keys and their kinds checked by the dataclass's own schema (:func:`.fields_of_dataclass`)."""
+    values = Section(where, fields_of_dataclass(cls)).parse(dict(values))
     fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(values) - set(fields))
-    if unknown:
-        raise ValueError(f"drive config: unknown key(s) {', '.join(unknown)} in {where}; valid keys: "
-                         f"{', '.join(fields)}")
     kwargs = {}
     for key, value in values.items():
         default = fields[key].default
@@ -238,34 +237,25 @@ def _dataclass_from(cls, values: Mapping, where: str):
     try:
         return cls(**kwargs)
     except TypeError as exc:
-        raise ValueError(f"drive config {where}: {exc}") from None
+        raise ConfigError(f"{where}: {exc}", where) from None
 
 
 def apply_overrides(raw: Mapping, settings) -> dict:
-    """Copy of ``raw`` with ``KEY=VALUE`` strings applied (dotted keys, YAML-parsed values)."""
-    import copy
+    """Copy of ``raw`` with ``KEY=VALUE`` strings (or a ``{key: value}`` dict) applied:
+    :func:`hdd_sim_ros.core.config.apply_assignments`, the one applier of every file. A new
+    leaf key is allowed (part sections may be empty); :func:`load_drive_config` refuses typos."""
+    return apply_assignments(raw, settings, "disk.rpm=7200")
 
-    import yaml
-    out = copy.deepcopy(dict(raw))
-    for item in settings or ():
-        key, sep, text = str(item).partition("=")
-        if not sep or not key:
-            raise ValueError(f"--set {item!r}: expected KEY=VALUE, e.g. disk.rpm=7200")
-        path = key.split(".")
-        node = out
-        for k in path[:-1]:
-            if not isinstance(node.get(k), dict):
-                raise ValueError(f"--set {item!r}: no section {k!r}; sections: {', '.join(node)}")
-            node = node[k]
-        # a new leaf key is allowed (part sections may be empty); load_drive_config rejects typos
-        value = yaml.safe_load(text)
-        if isinstance(value, str):      # YAML 1.1 reads 4e-05 (no dot) as a string
-            try:
-                value = float(value)
-            except ValueError:
-                pass
-        node[path[-1]] = value
-    return out
+
+def load_drive_file(path, settings=()) -> DriveConfig:
+    """The :class:`DriveConfig` of drive YAML ``path`` with ``settings`` applied; ConfigError
+    naming the file and the field (``drive file X: disk.poisson: ...``) otherwise."""
+    raw = read_yaml(path, "drive file")
+    try:
+        return load_drive_config(apply_overrides(raw, settings))
+    except ValueError as exc:
+        raise ConfigError(f"drive file {path}: {str(exc).removeprefix('drive config ')}",
+                          getattr(exc, "field", None)) from None
 
 
 def load_drive_config(raw: Mapping) -> DriveConfig:
@@ -274,8 +264,8 @@ def load_drive_config(raw: Mapping) -> DriveConfig:
         raise ValueError(f"drive config must be a mapping with sections {', '.join(SECTIONS)}")
     unknown = sorted(set(raw) - set(SECTIONS) - set(OPTIONAL_SECTIONS) - {"name", "description"})
     if unknown:
-        raise ValueError(f"drive config: unknown section(s) {', '.join(unknown)}; valid: "
-                         f"{', '.join(SECTIONS + OPTIONAL_SECTIONS)}")
+        raise ConfigError(f"{unknown[0]}: unknown section; valid: {', '.join(SECTIONS + OPTIONAL_SECTIONS)}",
+                          unknown[0])
     disk = _dataclass_from(DiskParams, _section(raw, ("disk",)), "disk")
     bearing = {}
     for path in (("fdb", "journal"), ("fdb", "thrust"), ("ball_bearings", "upper"), ("ball_bearings", "lower")):
@@ -284,8 +274,8 @@ def load_drive_config(raw: Mapping) -> DriveConfig:
                        ("ball_bearings", {"upper", "lower", "seek_rate_rad_s", "vcm_torsion_nm_rad"})):
         unknown = sorted(set(_section(raw, (sec,))) - extra)
         if unknown:
-            raise ValueError(f"drive config: unknown key(s) {', '.join(unknown)} in {sec}; valid keys: "
-                             f"{', '.join(sorted(extra))}")
+            raise ConfigError(f"{sec}.{unknown[0]}: unknown key; valid: {', '.join(sorted(extra))}",
+                              f"{sec}.{unknown[0]}")
     bb = _section(raw, ("ball_bearings",))
     seek = float(bb.get("seek_rate_rad_s", 0.0))
     if not np.isfinite(seek):

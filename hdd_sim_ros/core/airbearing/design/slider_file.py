@@ -11,15 +11,15 @@ solver option dict -> :class:`SliderCase`. ``save_slider(case, path)`` writes th
 """
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
 
+from hdd_sim_ros.core.config import (OPTIONAL, REQUIRED, ConfigError, Field, Section, apply_assignments,
+                                     read_yaml)
 from hdd_sim_ros.units import M_PER_MM, M_PER_NM, M_PER_UM, RAD_PER_URAD, STANDARD_GRAVITY_M_S2
 from hdd_sim_ros.core.validate import require_positive
 from hdd_sim_ros.core.airbearing.bpm.homogenization import DISK_MOTIONS, MAX_TAYLOR_ORDER, METHODS, BitPattern
@@ -75,48 +75,15 @@ class SliderCase:
     source: str = ""
 
 
-# -- schema: section -> {yaml key: (required, kind)} ------------------------------------------
-NUM, INT, BOOL, STR, LIST, MAP = "number", "integer", "boolean", "string", "list", "mapping"
-SCHEMA = {
-    "": {"name": (False, STR), "description": (False, STR), "slider": (True, MAP), "rails": (True, LIST),
-         "walls": (False, MAP), "tfc": (False, MAP), "operating": (True, MAP),
-         "interface_forces": (False, MAP), "solver": (False, MAP)},
-    "slider": {"length_mm": (True, NUM), "width_mm": (True, NUM), "thickness_mm": (True, NUM),
-               "taper_length_mm": (False, NUM), "taper_angle_urad": (False, NUM), "base_recess_um": (False, NUM),
-               "crown_nm": (False, NUM), "camber_nm": (False, NUM), "twist_nm": (False, NUM),
-               "points_of_interest_mm": (False, LIST)},
-    "rails[]": {"name": (False, STR), "polygon_mm": (True, LIST), "depth_um": (False, NUM),
-                "plane_depths_um": (False, LIST), "edge_walls": (False, None)},
-    "walls.*": {"distance_um": (True, LIST), "recess_um": (True, LIST)},
-    "tfc": {"shape": (False, STR), "peak_nm": (False, NUM), "center_mm": (False, LIST),
-            "radius_um": (False, LIST), "map": (False, MAP)},
-    "tfc.map": {"x_mm": (True, LIST), "y_mm": (True, LIST), "height_nm": (True, LIST)},
-    "operating": {"rpm": (True, NUM), "radius_mm": (True, NUM), "skew_deg": (False, NUM),
-                  "preload_gf": (True, NUM), "load_offset_x_mm": (False, NUM), "load_offset_y_mm": (False, NUM),
-                  "pitch_torque_unm": (False, NUM), "roll_torque_unm": (False, NUM), "slip": (False, STR),
-                  "air": (False, MAP), "disk_pattern": (False, MAP), "disk_zones": (False, LIST), "shear_moment": (False, BOOL)},
-    "operating.disk_pattern": {"height_nm": (True, NUM), "island_diameter_nm": (True, NUM), "pitch_nm": (True, NUM),
-                               "method": (False, STR), "taylor_order": (False, INT), "disk_motion": (False, STR)},
-    "operating.disk_zones[]": {"wedge_deg": (True, NUM), "pattern": (False, MAP), "name": (False, STR)},
-    "operating.air": {"standard_air": (False, BOOL), "temperature_c": (False, NUM), "ambient_kpa": (False, NUM),
-                      "mean_free_path_nm": (False, NUM), "viscosity_pa_s": (False, NUM)},
-    "interface_forces": {"intermolecular": (False, BOOL), "hamaker_a_j": (False, NUM), "hamaker_b_jm6": (False, NUM),
-                         "electrostatic": (False, BOOL), "voltage_v": (False, NUM),
-                         "dielectric_constant": (False, NUM), "contact": (False, BOOL),
-                         "asperity_sigma_nm": (False, NUM), "asperity_density_per_um2": (False, NUM),
-                         "asperity_radius_nm": (False, NUM), "composite_modulus_gpa": (False, NUM),
-                         "min_gap_nm": (False, NUM)},
-    "solver": {"nx": (False, INT), "ny": (False, INT), "initial_fh_nm": (False, NUM),
-               "initial_pitch_urad": (False, NUM), "initial_roll_urad": (False, NUM),
-               "equilibrium_tolerance": (False, NUM), "reynolds_tolerance": (False, NUM),
-               "scheme": (False, STR), "grid": (False, STR), "preset": (False, STR)},
-}
-SOLVER_KEYS = {"nx": ("nx", 1), "ny": ("ny", 1), "initial_fh_nm": ("initial_fh_m", M_PER_NM),
-               "initial_pitch_urad": ("initial_pitch_rad", RAD_PER_URAD),
-               "initial_roll_urad": ("initial_roll_rad", RAD_PER_URAD),
-               "equilibrium_tolerance": ("equilibrium_tolerance", 1), "reynolds_tolerance": ("reynolds_tolerance", 1),
-               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1)}
-"""YAML solver key -> (SI key in SliderCase.solver, factor)."""
+# -- schema: one Section per part of the file (hdd_sim_ros.core.config) ------------------------
+def _f(name, kind, required=False, minimum=None, exclusive=False, choices=(), maximum=None):
+    return Field(name, kind, REQUIRED if required else OPTIONAL, minimum, exclusive, choices, maximum=maximum)
+
+
+def _section(name, *fields):
+    return Section(name, fields)
+
+
 SOLVER_PRESETS = {
     # within 0.5 % of the grid-converged FH and load (config/sliders/README.md, accuracy)
     "accurate": {"nx": 193, "ny": 193, "scheme": "tvd", "grid": "adaptive"},
@@ -130,6 +97,54 @@ DEFAULT_PRESET = "accurate"
 SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive"),
                   "preset": tuple(SOLVER_PRESETS)}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
+
+_F, _I, _B, _S, _L, _M = "float", "int", "bool", "str", "list", "map"
+SCHEMA = {s.name: s for s in (
+    _section("", _f("name", _S), _f("description", _S), _f("slider", _M, True), _f("rails", _L, True),
+             _f("walls", _M), _f("tfc", _M), _f("operating", _M, True), _f("interface_forces", _M), _f("solver", _M)),
+    _section("slider", _f("length_mm", _F, True, 0, True), _f("width_mm", _F, True, 0, True),
+             _f("thickness_mm", _F, True, 0, True), _f("taper_length_mm", _F, minimum=0),
+             _f("taper_angle_urad", _F, minimum=0), _f("base_recess_um", _F, minimum=0),
+             _f("crown_nm", _F), _f("camber_nm", _F), _f("twist_nm", _F), _f("points_of_interest_mm", _L)),
+    _section("rails[]", _f("name", _S), _f("polygon_mm", _L, True), _f("depth_um", _F, minimum=0),
+             _f("plane_depths_um", _L), _f("edge_walls", "any")),
+    _section("walls.*", _f("distance_um", _L, True), _f("recess_um", _L, True)),
+    _section("tfc", _f("shape", _S, choices=BUMP_SHAPES), _f("peak_nm", _F), _f("center_mm", _L),
+             _f("radius_um", _L), _f("map", _M)),
+    _section("tfc.map", _f("x_mm", _L, True), _f("y_mm", _L, True), _f("height_nm", _L, True)),
+    _section("operating", _f("rpm", _F, True, 0, True), _f("radius_mm", _F, True, 0, True), _f("skew_deg", _F),
+             _f("preload_gf", _F, True, 0), _f("load_offset_x_mm", _F), _f("load_offset_y_mm", _F),
+             _f("pitch_torque_unm", _F), _f("roll_torque_unm", _F), _f("slip", _S, choices=SLIP_MODELS),
+             _f("air", _M), _f("disk_pattern", _M), _f("disk_zones", _L), _f("shear_moment", _B)),
+    _section("operating.disk_pattern", _f("height_nm", _F, True, 0), _f("island_diameter_nm", _F, True, 0, True),
+             _f("pitch_nm", _F, True, 0, True), _f("method", _S, choices=METHODS),
+             _f("taylor_order", _I, minimum=0, maximum=MAX_TAYLOR_ORDER), _f("disk_motion", _S, choices=DISK_MOTIONS)),
+    _section("operating.disk_zones[]", _f("wedge_deg", _F, True, 0, True), _f("pattern", _M), _f("name", _S)),
+    _section("operating.air", _f("standard_air", _B), _f("temperature_c", _F, minimum=-ZERO_CELSIUS_K, exclusive=True),
+             _f("ambient_kpa", _F, minimum=0, exclusive=True), _f("mean_free_path_nm", _F, minimum=0, exclusive=True),
+             _f("viscosity_pa_s", _F, minimum=0, exclusive=True)),
+    _section("interface_forces", _f("intermolecular", _B), _f("hamaker_a_j", _F, minimum=0),
+             _f("hamaker_b_jm6", _F, minimum=0), _f("electrostatic", _B), _f("voltage_v", _F),
+             _f("dielectric_constant", _F, minimum=0, exclusive=True), _f("contact", _B),
+             _f("asperity_sigma_nm", _F, minimum=0, exclusive=True),
+             _f("asperity_density_per_um2", _F, minimum=0, exclusive=True),
+             _f("asperity_radius_nm", _F, minimum=0, exclusive=True),
+             _f("composite_modulus_gpa", _F, minimum=0, exclusive=True), _f("min_gap_nm", _F, minimum=0, exclusive=True)),
+    _section("solver", _f("nx", _I, minimum=3), _f("ny", _I, minimum=3), _f("initial_fh_nm", _F, minimum=0, exclusive=True),
+             _f("initial_pitch_urad", _F), _f("initial_roll_urad", _F),
+             _f("equilibrium_tolerance", _F, minimum=0, exclusive=True),
+             _f("reynolds_tolerance", _F, minimum=0, exclusive=True),
+             _f("scheme", _S, choices=SOLVER_CHOICES["scheme"]), _f("grid", _S, choices=SOLVER_CHOICES["grid"]),
+             _f("preset", _S, choices=SOLVER_CHOICES["preset"])),
+)}
+"""Section name -> :class:`~hdd_sim_ros.core.config.schema.Section` of the design file
+(``rails[]``: each rail; ``walls.*``: each wall profile)."""
+SOLVER_KEYS = {"nx": ("nx", 1), "ny": ("ny", 1), "initial_fh_nm": ("initial_fh_m", M_PER_NM),
+               "initial_pitch_urad": ("initial_pitch_rad", RAD_PER_URAD),
+               "initial_roll_urad": ("initial_roll_rad", RAD_PER_URAD),
+               "equilibrium_tolerance": ("equilibrium_tolerance", 1), "reynolds_tolerance": ("reynolds_tolerance", 1),
+               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1)}
+"""YAML solver key -> (SI key in SliderCase.solver, factor)."""
 FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamaker_a_j", 1.0),
               "hamaker_b_jm6": ("hamaker_b_jm6", 1.0), "electrostatic": ("electrostatic", None),
               "voltage_v": ("voltage_v", 1.0), "dielectric_constant": ("dielectric_constant", 1.0),
@@ -139,90 +154,40 @@ FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamak
               "composite_modulus_gpa": ("composite_modulus_pa", 1.0e9), "min_gap_nm": ("min_gap_m", M_PER_NM)}
 
 
-def _kind_ok(value, kind) -> bool:
-    if kind is None:
-        return True
-    if kind == NUM:
-        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if kind == INT:
-        return isinstance(value, int) and not isinstance(value, bool)
-    return isinstance(value, {BOOL: bool, STR: str, LIST: list, MAP: dict}[kind])
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def _check_section(body, section: str, path: str) -> None:
-    spec = SCHEMA[section]
-    if not isinstance(body, dict):
-        raise ValueError(f"{path or 'file'}: expected a mapping with keys {', '.join(spec)}")
-    for key in body:
-        if key not in spec:
-            raise ValueError(f"{path + '.' if path else ''}{key}: unknown key; valid keys here: {', '.join(spec)}")
-    for key, (required, kind) in spec.items():
-        where = f"{path + '.' if path else ''}{key}"
-        if key not in body:
-            if required:
-                raise ValueError(f"{where}: required key missing")
-        elif not _kind_ok(body[key], kind):
-            raise ValueError(f"{where}: must be a {kind}, got {body[key]!r}")
+def _check_section(body, section: str, path: str) -> dict:
+    """``body`` checked against :data:`SCHEMA` ``[section]``, errors named by ``path``."""
+    return SCHEMA[section].parse(body, prefix=path)
 
 
 def _points(value, where, n=None):
     ok = isinstance(value, list) and all(
-        isinstance(p, list) and len(p) == 2 and all(_kind_ok(c, NUM) for c in p) for p in value)
+        isinstance(p, list) and len(p) == 2 and all(_is_number(c) for c in p) for p in value)
     if not ok or (n is not None and len(value) != n):
         raise ValueError(f"{where}: must be a list of [x, y] number pairs, e.g. [[0.1, 0.2], [0.3, 0.2], ...]")
     return value
 
 
 def _numbers(value, where, n=None):
-    if not (isinstance(value, list) and all(_kind_ok(c, NUM) for c in value)) or (n is not None and len(value) != n):
+    if not (isinstance(value, list) and all(_is_number(c) for c in value)) or (n is not None and len(value) != n):
         raise ValueError(f"{where}: must be a list of {n if n else ''} numbers".replace("  ", " "))
     return [float(c) for c in value]
 
 
-_TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+)\])?$")
-
-
-def apply_overrides(raw: dict, overrides: dict | None) -> dict:
-    """Copy of the raw YAML dict with dotted-key overrides applied (``rails[1].depth_um``).
-
-    String values are parsed as YAML (``"7200"`` -> 7200). Keys must be valid in the
-    schema; the result is validated later by the loader like the file itself.
-    """
-    raw = copy.deepcopy(raw)
-    for key, value in (overrides or {}).items():
-        if isinstance(value, str):
-            try:
-                value = yaml.safe_load(value)
-            except yaml.YAMLError:
-                raise ValueError(f"override {key}: value {value!r} is not valid YAML") from None
-        node, parts = raw, key.split(".")
-        for depth, part in enumerate(parts):
-            m = _TOKEN.match(part)
-            if not m:
-                raise ValueError(f"override {key}: cannot parse {part!r}; use dotted keys like operating.rpm")
-            name, idx = m.group(1), m.group(2)
-            last = depth == len(parts) - 1
-            if idx is not None:
-                seq = node.get(name) if isinstance(node, dict) else None
-                if not isinstance(seq, list) or int(idx) >= len(seq):
-                    raise ValueError(f"override {key}: {name}[{idx}] does not exist in the file")
-                if last:
-                    seq[int(idx)] = value
-                node = seq[int(idx)]
-            elif last:
-                if not isinstance(node, dict):
-                    raise ValueError(f"override {key}: parent of {name!r} is not a mapping")
-                node[name] = value
-            else:
-                node = node.setdefault(name, {}) if isinstance(node, dict) else None
-                if node is None:
-                    raise ValueError(f"override {key}: {name!r} is not a mapping")
-    return raw
+def apply_overrides(raw: dict, overrides) -> dict:
+    """Copy of the raw YAML dict with dotted-key overrides applied (``rails[1].depth_um``):
+    :func:`hdd_sim_ros.core.config.apply_assignments`, the one applier of every file."""
+    return apply_assignments(raw, overrides, "operating.rpm=7200")
 
 
 def _geometry(raw: dict) -> SliderGeometry:
-    s = raw["slider"]
-    _check_section(s, "slider", "slider")
+    s = _check_section(raw["slider"], "slider", "slider")
+    if s.get("taper_length_mm", 0.0) > s["length_mm"]:
+        raise ConfigError(f"slider.taper_length_mm: {s['taper_length_mm']:g} mm exceeds slider.length_mm "
+                          f"{s['length_mm']:g} mm; shorten the taper", "slider.taper_length_mm")
     walls = []
     for wname, w in (raw.get("walls") or {}).items():
         _check_section(w, "walls.*", f"walls.{wname}")
@@ -386,12 +351,7 @@ def case_from_dict(raw: dict, source: str = "") -> SliderCase:
                                     for k, v in f.items()})
     solver = {}
     if "solver" in raw:
-        _check_section(raw["solver"], "solver", "solver")
-        for k, v in raw["solver"].items():
-            if k in ("nx", "ny") and v < 3:
-                raise ValueError(f"solver.{k}: need >= 3 grid points, got {v}")
-            if k in SOLVER_CHOICES and v not in SOLVER_CHOICES[k]:
-                raise ValueError(f"solver.{k}: {v!r} unknown; valid: {', '.join(SOLVER_CHOICES[k])}")
+        for k, v in _check_section(raw["solver"], "solver", "solver").items():
             si, factor = SOLVER_KEYS[k]
             solver[si] = v * factor if factor != 1 else v
     return SliderCase(geometry, conditions, forces, solver, str(raw.get("name", geometry.name)), source)
@@ -400,18 +360,11 @@ def case_from_dict(raw: dict, source: str = "") -> SliderCase:
 def load_slider(path, overrides: dict | None = None) -> SliderCase:
     """Read a slider YAML file, apply ``overrides`` ({"operating.rpm": 7200, ...}), validate."""
     path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ValueError(f"slider file {path}: cannot read ({exc.strerror}); check the path") from None
-    except yaml.YAMLError as exc:
-        raise ValueError(f"slider file {path}: not valid YAML: {exc}") from None
-    if not isinstance(raw, dict):
-        raise ValueError(f"slider file {path}: expected a mapping with sections {', '.join(SCHEMA[''])}")
+    raw = read_yaml(path, "slider file")
     try:
         return case_from_dict(apply_overrides(raw, overrides), str(path))
     except ValueError as exc:
-        raise ValueError(f"slider file {path}: {exc}") from None
+        raise ConfigError(f"slider file {path}: {exc}", getattr(exc, "field", None)) from None
 
 
 def case_to_dict(case: SliderCase) -> dict:
