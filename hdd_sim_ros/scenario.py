@@ -66,7 +66,7 @@ def apply_overrides(scenario, assignments):
     checked by the node's schema later, like the file's own."""
     scenario = copy.deepcopy(scenario)
     for text in assignments or ():
-        key, value = parse_assignment(text, "shock_generator.amplitude_g=300")
+        key, value = parse_assignment(text, "shock_generator.amplitude_g=300", "NODE.PARAM=VALUE")
         node, dot, param = key.partition(".")
         if not dot or not param:
             raise ScenarioError(f"--set {text!r}: expected NODE.PARAM=VALUE, e.g. shock_generator.amplitude_g=300")

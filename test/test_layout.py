@@ -16,8 +16,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "hdd_sim_ros"
 CORE_THIRD_PARTY = {"numpy", "scipy"}
-YAML_ALLOWED = {  # readers of file formats: the slider design, a drive's --set values, exported parts
-    "core/airbearing/design/slider_file.py", "core/structure/drive.py", "core/structure/exported_part.py"}
+YAML_ALLOWED = {  # the one YAML reader of every configuration file; the slider writer
+    "core/config/yaml12.py", "core/airbearing/design/slider_file.py"}
 
 
 def _modules():

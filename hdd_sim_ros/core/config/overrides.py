@@ -17,7 +17,7 @@ __all__ = ["apply_assignments", "parse_assignment", "split_key"]
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+)\])?$")
 
 
-def parse_assignment(text, example="section.key=VALUE"):
+def parse_assignment(text, example="section.key=VALUE", form="KEY=VALUE"):
     """(dotted key, value) of ``KEY=VALUE``; a value already parsed passes through a
     ``(key, value)`` pair. ConfigError naming the text otherwise."""
     if isinstance(text, tuple):
@@ -26,7 +26,7 @@ def parse_assignment(text, example="section.key=VALUE"):
     key, sep, value = str(text).partition("=")
     key = key.strip()
     if not sep or not key:
-        raise ConfigError(f"--set {text!r}: expected KEY=VALUE, e.g. {example}")
+        raise ConfigError(f"--set {text!r}: expected {form}, e.g. {example}")
     return key, parse_value(value.strip())
 
 

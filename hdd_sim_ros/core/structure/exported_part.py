@@ -25,7 +25,7 @@ from typing import Mapping
 
 import numpy as np
 import scipy.sparse as sp
-import yaml
+from hdd_sim_ros.core.config import read_yaml
 
 from hdd_sim_ros.core.structure.structural_model import load_matrix_market, load_npz
 from hdd_sim_ros.core.structure.component import Component
@@ -69,9 +69,9 @@ def load_exported_part(name: str, section: Mapping, where: str, rotating: bool) 
         model = load_npz(path)
     else:
         try:
-            spec = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise ValueError(f"{where}.exported: cannot read {str(path)!r} ({exc})") from None
+            spec = read_yaml(path, "Matrix Market spec")
+        except ValueError as exc:
+            raise ValueError(f"{where}.exported: {exc}") from None
         model = load_matrix_market(spec, path.parent)
     names = tuple(model.dof_names)
     ifaces = section.get("interfaces")
