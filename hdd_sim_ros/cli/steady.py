@@ -19,15 +19,10 @@ def add_arguments(parser, plots_help="write pressure.png and gap.png into DIR"):
 
 
 def _overrides(pairs):
-    """``--set KEY=VALUE`` pairs as {KEY: "VALUE"}; the slider loader parses each value as YAML
-    once and reports a bad one by its key."""
-    out = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep or not key.strip():
-            raise ValueError(f"--set {pair!r}: expected KEY=VALUE, e.g. operating.rpm=7200")
-        out[key.strip()] = value
-    return out
+    """``--set KEY=VALUE`` pairs as {KEY: value} (values read as YAML 1.2, the one dialect of
+    :mod:`hdd_sim_ros.core.config`); the slider loader checks each key by its section."""
+    from hdd_sim_ros.core.config import parse_assignment
+    return dict(parse_assignment(pair, "operating.rpm=7200") for pair in pairs)
 
 
 def load_case(args):

@@ -28,9 +28,9 @@ import dataclasses
 from pathlib import Path
 
 import numpy as np
-import yaml
 from sensor_msgs.msg import JointState
 
+from hdd_sim_ros.core.config import read_yaml
 from hdd_sim_ros.core.coupled import drive_plant
 from hdd_sim_ros.core.coupled.interface import GapCoupling, InterfaceStep, film_drift
 from hdd_sim_ros.participants import drive_outputs
@@ -99,9 +99,9 @@ def load_model(cfg):
     if cfg["model"] == "npz":
         return structural_model.load_npz(path)
     try:
-        spec = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ScenarioError(f"structural_integrator.model_path: cannot read {path}: {exc}") from None
+        spec = read_yaml(path, "Matrix Market spec")
+    except ValueError as exc:
+        raise ScenarioError(f"structural_integrator.model_path: {exc}", "structural_integrator.model_path") from None
     return structural_model.load_matrix_market(spec, path.parent)
 
 

@@ -263,9 +263,11 @@ def read_run_dat(path, run: int = 0) -> tuple[OperatingConditions, InterfaceForc
             composite_modulus_pa=young / (2.0 * (1.0 - poisson ** 2)))
     # CML's nx, ny (Grid Control) size CML's own grid; this solver's accurate default
     # (:data:`.slider_file.SOLVER_PRESETS`) is chosen for its discretisation instead
-    # (module docstring, difference 1); ``--set solver.nx=...`` still sets it
+    # (module docstring, difference 1); ``--set solver.nx=...`` still sets it. CML's akmax
+    # (rey[2]) is the tolerance of CML's own Reynolds iteration, not of this solver's pressure
+    # update, so it is not imported (``--set solver.reynolds_tolerance=...`` sets ours)
     solver = {"initial_fh_m": att[0], "initial_pitch_rad": att[1], "initial_roll_rad": att[2],
-              "equilibrium_tolerance": torques[2], "reynolds_tolerance": rey[2]}
+              "equilibrium_tolerance": torques[2]}
     return conditions, forces, solver
 
 

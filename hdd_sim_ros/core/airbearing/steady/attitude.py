@@ -162,7 +162,7 @@ def fly_attitude_newton(problem: LevelProblem, theta, P) -> LevelResult:
 
     def evaluate(th, P0):
         coeffs = face_coefficients(setup, *th)
-        sol = solve_reynolds(setup, coeffs, P0, tol=1e-8)
+        sol = solve_reynolds(setup, coeffs, P0, tol=problem.reynolds_tol)
         return sol, coeffs, (bal.loads(sol.P, th) - target) / scale
 
     def jacobian(th, sol):
@@ -229,7 +229,8 @@ def fly_level(problem: LevelProblem, theta, P, final=True) -> LevelResult:
     """Coupled Newton from a good start (theta, P); the attitude Newton of
     :func:`fly_attitude_newton` if it fails. A level that is not ``final`` only starts a
     finer one: pressure updates to 1e-4, no stiffness."""
-    coupled = fly_coupled(problem, theta, P, 1e-8 if final else 1e-4, final)
+    tol_p = problem.reynolds_tol if final else max(1e-4, problem.reynolds_tol)
+    coupled = fly_coupled(problem, theta, P, tol_p, final)
     if coupled.converged:
         return coupled
     log.debug("coupled Newton failed (%s); attitude Newton from the start", coupled.message)
@@ -251,7 +252,7 @@ spacing of the two at every edge)."""
 
 
 def _adapt(geometry, conditions, grid_options, initial, forces, shear_moment, tol, velocity,
-           max_iter, scheme):
+           max_iter, scheme, reynolds_tol=1e-8):
     """Grading targets from a coarse flight (reference eq. 7.12-7.14).
 
     Flies on the uniform ``adapt_grid`` (default 33 x 33), picks the rail edges whose
@@ -272,7 +273,7 @@ def _adapt(geometry, conditions, grid_options, initial, forces, shear_moment, to
     base = {k: v for k, v in opts.items() if k in ("align_edges", "faces")}
     r0 = solve_attitude(geometry, conditions, grid=tuple(cfg["adapt_grid"]), initial=initial,
                         forces=forces, shear_moment=shear_moment, tol=tol, velocity=velocity,
-                        max_iter=max_iter, grid_options=base, scheme="power_law")
+                        max_iter=max_iter, grid_options=base, scheme="power_law", reynolds_tol=reynolds_tol)
     g0 = make_grid(geometry, *r0.grid, **base)
     crit = dict(ratio=float(cfg["adapt_ratio"]), phi_min=float(cfg["adapt_phi_min"]))
     found = []
@@ -296,7 +297,7 @@ def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
                    shear_moment: bool | None = None, tol: float = 1e-4, *, velocity=None,
                    max_iter: int = 40, sequencing: bool = True,
                    grid_options: dict | None = None,
-                   scheme: str = DEFAULT_SCHEME) -> AttitudeResult:
+                   scheme: str = DEFAULT_SCHEME, reynolds_tol: float = 1e-8) -> AttitudeResult:
     """Steady flying attitude of ``geometry`` under ``conditions`` (see module docstring).
 
     Parameters
@@ -319,6 +320,8 @@ def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
         ``grid`` is (nx, ny); with ``adapt="pressure"`` the features are picked from a
         coarse flight (:func:`_adapt`; options adapt_grid, adapt_ratio, adapt_phi_min)
     scheme : face flux of the Reynolds equation (:data:`.reynolds.SCHEMES`)
+    reynolds_tol : tolerance of the final pressure update of every Reynolds solve
+        (the largest nodal change of p / p_ambient; ``solver.reynolds_tolerance``)
     """
     t0 = time.perf_counter()
     if grid is None:
@@ -327,7 +330,7 @@ def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
     adapted, start = "adapt" in grid_options, None
     if adapted:
         grid_options, initial, start = _adapt(geometry, conditions, grid_options, initial, forces,
-                                       shear_moment, tol, velocity, max_iter, scheme)
+                                       shear_moment, tol, velocity, max_iter, scheme, reynolds_tol)
     if not isinstance(grid, Grid):
         try:
             nx, ny = (int(v) for v in grid)
@@ -351,6 +354,8 @@ def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
         raise ValueError(f"initial: pitch_rad/roll_rad must be finite, got {theta!r}")
     if tol <= 0:
         raise ValueError(f"tol: must be > 0, got {tol!r}")
+    if not reynolds_tol > 0:
+        raise ValueError(f"reynolds_tol: must be > 0, got {reynolds_tol!r}")
     if grid.one_d:
         theta[2] = 0.0
     h_ref = float(theta[0])
@@ -371,7 +376,7 @@ def solve_attitude(geometry, conditions, grid=None, initial=None, forces=None,
     for k, gl in enumerate(levels):
         setup = build_setup(geometry, conditions, gl, h_ref, velocity, scheme=scheme)
         problem = LevelProblem.build(setup, ForceBalance(setup, conditions, geometry, forces, shear_moment, velocity),
-                                     conditions, tol, max_iter)
+                                     conditions, tol, max_iter, reynolds_tol)
         if k > 0:
             if not ok:  # the coarser level failed: start the next one afresh
                 P = None

@@ -93,6 +93,7 @@ class LevelProblem:
     scale : (3,) force and moment scales of the balance residual (N, N m, N m)
     nun : attitude unknowns (3; 2 on a 1-D grid, which has no roll)
     tol, max_iter : tolerance on the scaled residual, iteration limit
+    reynolds_tol : tolerance of the final pressure update (``solver.reynolds_tolerance``)
     """
 
     setup: ReynoldsSetup
@@ -102,9 +103,10 @@ class LevelProblem:
     nun: int
     tol: float
     max_iter: int
+    reynolds_tol: float = 1e-8
 
     @classmethod
-    def build(cls, setup, balance, conditions, tol, max_iter):
+    def build(cls, setup, balance, conditions, tol, max_iter, reynolds_tol=1e-8):
         """The level problem of ``conditions`` on ``setup``."""
         g = setup.sampling.grid
         one_d = g.one_d
@@ -114,7 +116,7 @@ class LevelProblem:
         target = np.array([conditions.preload_n, -conditions.pitch_torque_nm,
                            0.0 if one_d else -conditions.roll_torque_nm])
         scale = np.array([Fs, Fs * g.length_m, Fs * g.length_m])
-        return cls(setup, balance, target, scale, 2 if one_d else 3, tol, max_iter)
+        return cls(setup, balance, target, scale, 2 if one_d else 3, tol, max_iter, reynolds_tol)
 
 
 @dataclass(frozen=True, eq=False)

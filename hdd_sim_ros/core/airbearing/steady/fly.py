@@ -22,6 +22,10 @@ inherits, on the coarse base spacing, and FH then rises with the grid without co
 (issue 12; the reference found the same on its C_slider, 7.3)."""
 
 
+INITIAL_DEFAULTS = {"initial_fh_m": 15e-9, "initial_pitch_rad": 100e-6, "initial_roll_rad": 0.0}
+"""The starting attitude of :func:`~.attitude.solve_attitude`, key by key (a case may give any)."""
+
+
 def solver_settings(case) -> dict:
     """The case's solver options over its preset's (``accurate`` unless it names one)."""
     s = dict(case.solver or {})
@@ -36,7 +40,8 @@ def fly_case(case, **options):
 
     ``case.solver`` (over its preset, :func:`solver_settings`) may hold ``nx``, ``ny`` (grid nodes), ``initial_fh_m``,
     ``initial_pitch_rad``, ``initial_roll_rad`` (starting attitude),
-    ``equilibrium_tolerance`` (relative force/moment balance), ``scheme`` (face flux:
+    ``equilibrium_tolerance`` (relative force/moment balance), ``reynolds_tolerance`` (final
+    pressure update of each Reynolds solve), ``scheme`` (face flux:
     ``power_law``, ``tvd``, ``exponential``) and ``grid`` (``uniform``, or ``adaptive``: nested
     grids graded toward the pad edges found by the pressure criterion of a coarse flight;
     use n - 1 = 64 k nodes, e.g. 193); ``options`` are passed to
@@ -45,11 +50,12 @@ def fly_case(case, **options):
     s = solver_settings(case)
     kwargs = {"grid": (int(s["nx"]), int(s["ny"])),
               "forces": case.forces if case.forces is not None and case.forces.any else None}
-    if "initial_fh_m" in s:
-        kwargs["initial"] = (float(s["initial_fh_m"]), float(s.get("initial_pitch_rad", 100e-6)),
-                             float(s.get("initial_roll_rad", 0.0)))
+    if any(k in s for k in INITIAL_DEFAULTS):   # any one given starts there, the others at their default
+        kwargs["initial"] = tuple(float(s.get(k, v)) for k, v in INITIAL_DEFAULTS.items())
     if "equilibrium_tolerance" in s:
         kwargs["tol"] = float(s["equilibrium_tolerance"])
+    if "reynolds_tolerance" in s:
+        kwargs["reynolds_tol"] = float(s["reynolds_tolerance"])
     if "scheme" in s:
         kwargs["scheme"] = s["scheme"]
     if s.get("grid") == "adaptive":  # nested grids graded by both criteria (grid.py, issue 12)

@@ -1,0 +1,151 @@
+"""One configuration dialect (issue 10 item 5): YAML 1.2 numbers everywhere, unknown sections
+and keys refused with the valid ones, messages naming the file and the field as the file
+spells it, and every validated option reaching its consumer.
+
+The reach tests are systematic: they walk the schemas, so a field added later is covered
+without editing them (a field no consumer uses fails them)."""
+import math
+
+import pytest
+
+from conftest import ROOT, SCENARIO
+from hdd_sim_ros import scenario as scn
+from hdd_sim_ros.core.airbearing.design import slider_file
+from hdd_sim_ros.core.airbearing.steady import fly
+from hdd_sim_ros.core.config import ConfigError, apply_assignments, load_yaml, parse_value
+
+FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
+COARSE = {"solver.preset": "coarse", "solver.nx": 33, "solver.ny": 33, "solver.scheme": "power_law",
+          "solver.grid": "uniform"}
+
+
+@pytest.mark.parametrize("text, value", [("4e2", 400.0), ("1e-3", 1e-3), ("-2E+2", -200.0), ("1.5", 1.5),
+                                         ("3", 3), (".inf", math.inf), ("x1e3", "x1e3"), ("[a, 4e2]", ["a", 400.0])])
+def test_yaml_1_2_numbers_in_files_and_set_values(text, value):
+    assert load_yaml(f"k: {text}")["k"] == value
+    assert parse_value(text) == value
+
+
+def test_set_amplitude_4e2_is_400(tmp_path):
+    from hdd_sim_ros import launcher
+    scenario = scn.apply_overrides(scn.load(SCENARIO), ["shock_generator.amplitude_g=4e2"])
+    _, components = launcher.check(scenario)
+    assert components["shock_generator"].cfg["amplitude_g"] == 400.0
+
+
+def test_misspelt_section_is_an_error_naming_file_and_valid_sections(cli_here, tmp_path):
+    path = tmp_path / "typo.yaml"
+    path.write_text(SCENARIO.read_text().replace("shock_generator:\n", "shock_generater:\n"))
+    proc = cli_here(["run", path, "--layout", "single", "--bag", tmp_path / "run"])
+    assert proc.returncode == 2, proc.stderr
+    line, = proc.stderr.strip().splitlines()
+    for needle in (str(path), "shock_generater: unknown section", "valid: shock_generator"):
+        assert needle in line, line
+
+
+def test_set_error_names_the_set_not_the_file(cli_here, tmp_path):
+    proc = cli_here(["run", SCENARIO, "--layout", "single", "--bag", tmp_path / "run",
+                     "--set", "ramp_contact_monitor.gap_um=-5"])
+    assert proc.returncode == 2
+    assert "--set ramp_contact_monitor.gap_um=-5: ramp_contact_monitor.gap_um: must be > 0" in proc.stderr
+
+
+def test_slider_messages_use_the_file_names_and_units():
+    with pytest.raises(ConfigError, match=r"slider file .*femto_multidepth.yaml: slider.width_mm: must be > 0, got -1"):
+        slider_file.load_slider(FEMTO, {"slider.width_mm": -1})
+
+
+def test_reynolds_tolerance_reaches_the_reynolds_solver():
+    """Issue 10: FH was identical at 1e-2 and 1e-12 (the option never left the file)."""
+    fh = {tol: fly.fly_case(fly.load_case(FEMTO, None, {**COARSE, "solver.reynolds_tolerance": tol})).fh_m
+          for tol in (1e-2, 1e-12)}
+    assert fh[1e-2] != fh[1e-12]
+    assert abs(fh[1e-2] - fh[1e-12]) < 1e-4 * fh[1e-12]   # both converged: the loose one barely off
+
+
+# -- every slider-file field reaches the case (or, for solver options, the solver's arguments) ----
+NOT_CONSUMED = {("", "description"): "free text for the reader of the file",
+                ("operating.air", "standard_air"): "switches the other air keys on and off: "
+                                                   "test_standard_air_switch_reaches_the_conditions"}
+CONTEXT = {   # what a section needs around a field so that the field is valid at all
+    "operating.air": {"operating.air": {"standard_air": False, "ambient_kpa": 101.325, "mean_free_path_nm": 68.0,
+                                        "viscosity_pa_s": 1.8e-5}},
+    "operating.air.temperature_c": {"operating.air": {"standard_air": True}},
+    "operating.air.standard_air": {"operating.air": {}},
+    "operating.disk_pattern": {"operating.disk_pattern": {"height_nm": 1.0, "island_diameter_nm": 18.0,
+                                                          "pitch_nm": 25.0}},
+    "operating.disk_pattern.taylor_order": {"operating.disk_pattern": {"height_nm": 1.0, "island_diameter_nm": 18.0,
+                                                                       "pitch_nm": 25.0, "method": "taylor"}},
+    "tfc": {"tfc": {"peak_nm": 2.0, "center_mm": [0.84, 0.35], "radius_um": [20.0, 20.0]}},
+    "solver.preset": {"solver": {}},   # the file's own nx, ny, scheme, grid win over any preset
+    "operating.disk_zones[]": {"operating.disk_zones": [{"wedge_deg": 10.0}, {"wedge_deg": 350.0}]},
+}
+CANDIDATES = {"float": (0.37, 1.3, 0.05, 3.0, 25.0, 50.0), "int": (5, 2, 3, 1, 65), "bool": (True, False),
+              "str": ("renamed",)}
+
+
+def _scalar_fields():
+    for section in slider_file.SCHEMA.values():
+        for f in section.fields:
+            if f.kind in CANDIDATES or f.choices:
+                yield section.name, f
+
+
+def _where(section, key):
+    if section == "rails[]":
+        return f"rails[1].{key}"
+    if section == "operating.disk_zones[]":
+        return f"operating.disk_zones[0].{key}"
+    if section == "walls.*":
+        return None
+    return f"{section}.{key}" if section else key
+
+
+def _raw(section, key):
+    raw = load_yaml(FEMTO.read_text())
+    context = CONTEXT.get(f"{section}.{key}", CONTEXT.get(section, {}))
+    for path, body in context.items():
+        raw = apply_assignments(raw, {path: body})
+    return raw
+
+
+def _consumed(case):
+    """What the solver gets from a case: geometry, conditions, forces, name and fly_case's arguments."""
+    seen = {}
+    original = fly.solve_attitude
+    fly.solve_attitude = lambda geometry, conditions, **kwargs: seen.update(kwargs)
+    try:
+        fly.fly_case(case)
+    finally:
+        fly.solve_attitude = original
+    return case.geometry, case.conditions, case.forces, case.name, repr(sorted(seen.items(), key=str))
+
+
+@pytest.mark.parametrize("section, f", list(_scalar_fields()), ids=lambda v: getattr(v, "name", v))
+def test_every_slider_field_reaches_its_consumer(section, f):
+    if (section, f.name) in NOT_CONSUMED:
+        pytest.skip(NOT_CONSUMED[(section, f.name)])
+    where = _where(section, f.name)
+    if where is None:   # wall profiles are lists (distance, recess) only
+        assert all(g.kind == "list" for g in slider_file.SCHEMA[section].fields)
+        return
+    raw = _raw(section, f.name)
+    base = _consumed(slider_file.case_from_dict(raw))
+    tried = []
+    for value in f.choices or CANDIDATES[f.kind]:
+        try:
+            case = slider_file.case_from_dict(apply_assignments(raw, {where: value}))
+        except ValueError as exc:
+            tried.append(f"{value!r}: {exc}")
+            continue
+        if _consumed(case) != base:
+            return
+        tried.append(f"{value!r}: no change")
+    pytest.fail(f"{where}: no valid value changed what the solver gets ({'; '.join(tried)})")
+
+
+def test_standard_air_switch_reaches_the_conditions():
+    given = {"standard_air": False, "ambient_kpa": 101.325, "mean_free_path_nm": 50.0, "viscosity_pa_s": 1.9e-5}
+    air = {flag: slider_file.case_from_dict(apply_assignments(load_yaml(FEMTO.read_text()), {"operating.air": body}))
+           .conditions.air for flag, body in ((False, given), (True, {"standard_air": True}))}
+    assert air[False] != air[True]
