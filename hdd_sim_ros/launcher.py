@@ -188,7 +188,7 @@ def step_topics(components):
 def _recorder_params(scenario, components, cfg):
     """The recorder's section plus what the launcher decides: per-step topics, ack stride."""
     from hdd_sim_ros.recorder import SCHEMA
-    params = dict(SCHEMA.parse(scn.section(scenario, RECORDER)))
+    params = SCHEMA.parse(scn.section(scenario, RECORDER))   # a new dict
     params["step_topics"] = step_topics(components)
     params["ack_every_steps"] = max(1, cfg.window_steps // 4)
     return params

@@ -149,3 +149,82 @@ def test_standard_air_switch_reaches_the_conditions():
     air = {flag: slider_file.case_from_dict(apply_assignments(load_yaml(FEMTO.read_text()), {"operating.air": body}))
            .conditions.air for flag, body in ((False, given), (True, {"standard_air": True}))}
     assert air[False] != air[True]
+
+
+# -- every scenario field is read by the code that consumes it ----------------------------------
+class _ReadRecorder(dict):
+    """A checked section that notes which keys its consumer reads."""
+
+    def __init__(self, section, values, seen):
+        super().__init__(values)
+        self._section, self._seen = section, seen
+
+    def __getitem__(self, key):
+        self._seen.add((self._section, key))
+        return super().__getitem__(key)
+
+    def get(self, key, default=None):
+        self._seen.add((self._section, key))
+        return super().get(key, default)
+
+
+def _variants(tmp_path):
+    """Scenarios that together use every option: the default shock and the coupled film run (a
+    few steps each), and constructions of the other model sources, shapes and modes."""
+    csv = tmp_path / "pulse.csv"
+    csv.write_text("0.0,0.0\n1e-4,10.0\n2e-4,0.0\n")
+    import numpy as np
+    from sensor_msgs.msg import Imu
+
+    from hdd_sim_ros.lockstep.clock import clock_config
+    npz = tmp_path / "mass.npz"
+    np.savez(npz, M=[[1.0]], K=[[1.0]], r=[1.0], dof_names=["mass"])
+    short = ["lockstep_clock.duration_ms=0.005"]
+    runs = [(SCENARIO, short + ["lockstep_clock.min_dt_us=0.5", "ramp_contact_monitor.refine_within_um=1e6"]),
+            (ROOT / "config" / "scenarios" / "opshock_lumped_femto.yaml",
+             short + ["air_bearing_solver.grid=17", "air_bearing_solver.near_contact_dt_us=0.5",
+                      "air_bearing_solver.failure_clearance_nm=1e6"])]   # fails at once: stop_on_failure read
+
+    def live(component):   # the clock rule and one sample
+        component.check_clock(clock_config({"participants": ["shock_generator"], "duration_ms": 1.0})[0])
+        from test_live_checks import LAB, FakeBus
+        component.attach(FakeBus(), retry=lambda: None)
+        component.live.on_sample(Imu(), LAB, 0.0)
+    builds = [
+        ("shock_generator", {"shape": "tabulated", "csv_path": str(csv), "accel_unit": "g"}, None),
+        ("shock_generator", {"shape": "live"}, live),
+        ("structural_integrator", {"model": "drive", "drive_cache_dir": str(tmp_path)}, None),
+        ("structural_integrator", {"model": "npz", "model_path": str(npz)}, None),
+        ("ramp_contact_monitor", {"top": "deformable", "bottom": "deformable"}, None),
+        ("air_bearing_solver", {"slider": str(FEMTO), "mode": "steady"}, None),
+    ]
+    return runs, builds
+
+
+@pytest.mark.slow
+def test_every_scenario_field_is_read_by_its_consumer(tmp_path, monkeypatch):
+    """For every field of every node's schema (hdd_sim_ros.schemas), some scenario's run or
+    set-up reads it: a field validated and then dropped fails here, whoever adds it."""
+    from hdd_sim_ros import launcher
+    from hdd_sim_ros.core.config.schema import Section
+    from hdd_sim_ros.participants import PARTICIPANTS
+    from hdd_sim_ros.schemas import node_schemas
+    seen = set()
+    parse = Section.parse
+    monkeypatch.setattr(Section, "parse", lambda self, params, prefix=None:
+                        _ReadRecorder(self.name, parse(self, params, prefix), seen))
+    runs, builds = _variants(tmp_path)
+    for k, (path, sets) in enumerate(runs):
+        scenario = scn.apply_overrides(scn.load(path), sets)
+        result = launcher.run_single(scenario, tmp_path / f"bag{k}", f"/reach{k}")
+        assert result.ok, result.reason
+    for name, params, poke in builds:
+        component = PARTICIPANTS[name](params)
+        if poke is not None:
+            poke(component)
+    launcher_only = {"bag_recorder": {"bag_path", "expect_topics", "step_topics", "ack_every_steps"},
+                     "lockstep_clock": {"autostart", "advance_steps", "observers", "result_path", "recorder",
+                                        "heartbeat_path"}}   # the node processes' own (nodes/*.py)
+    unread = [f"{name}.{f.name}" for name, schema in node_schemas().items() for f in schema.fields
+              if (name, f.name) not in seen and f.name not in launcher_only.get(name, ())]
+    assert not unread, f"validated but never read by their consumer: {', '.join(unread)}"
