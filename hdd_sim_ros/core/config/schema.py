@@ -165,16 +165,19 @@ class Section:
             if key not in self.names() and not any(str(key).startswith(p) for p in self.open_prefixes):
                 where = self.where(key, prefix)
                 raise ConfigError(f"{where}: unknown key; valid: {self.valid_text()}", where)
+        for f in self.fields:   # the values given first: a wrong one is named before a missing one
+            if f.name in params:
+                out[f.name] = f.check(params[f.name], self.where(f.name, prefix))
         for f in self.fields:
-            where = self.where(f.name, prefix)
-            if f.name not in params:
-                if f.required:
-                    raise ConfigError(f"{where}: missing; add it under {label or 'the file'} "
-                                      f"({f.doc or KINDS[f.kind]})", where)
-                if f.default is not OPTIONAL:
-                    out[f.name] = copy.deepcopy(f.default)
+            if f.name in params:
                 continue
-            out[f.name] = f.check(params[f.name], where)
+            if f.required:
+                where = self.where(f.name, prefix)
+                raise ConfigError(f"{where}: missing; add it under {label or 'the file'} "
+                                  f"({f.doc or KINDS[f.kind]})", where)
+            if f.default is not OPTIONAL:
+                out[f.name] = copy.deepcopy(f.default)
+        out = {f.name: out[f.name] for f in self.fields if f.name in out}   # schema order
         for key, value in params.items():
             if key not in out and key not in self.names():
                 out[key] = value

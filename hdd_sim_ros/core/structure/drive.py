@@ -308,6 +308,11 @@ def load_drive_config(raw: Mapping) -> DriveConfig:
                              "no dimple interface)")
     if "air_bearing" in optional and is_exported(_section(raw, ("haa",))):
         raise ValueError("drive config air_bearing needs the built-in HAA (its slider geometry)")
+    for name, (path, module, cls, _) in _PARTS.items():   # every part's keys now, not at build time
+        section = _section(raw, path)
+        if not is_exported(section):
+            _dataclass_from(getattr(importlib.import_module(f"hdd_sim_ros.core.structure.{module}"), cls), section,
+                            ".".join(path))
     return DriveConfig(disk, bearing[("fdb", "journal")], bearing[("fdb", "thrust")],
                        bearing[("ball_bearings", "upper")], bearing[("ball_bearings", "lower")], seek, motor, vcm,
                        red, raw, **optional)
