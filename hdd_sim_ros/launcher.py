@@ -194,6 +194,11 @@ def _recorder_params(scenario, components, cfg):
     return params
 
 
+def run_domain_id():
+    """The ROS domain of a processes run: ``ROS_DOMAIN_ID`` if set, else one from the launcher's pid."""
+    return os.environ.get("ROS_DOMAIN_ID") or str(os.getpid() % 200 + 10)
+
+
 def prepare_bag_dir(bag):
     """Create the run folder ``bag`` (new or empty, in a writable place) before any node starts."""
     from hdd_sim_ros.bag.writer import check_bag_path
@@ -289,7 +294,7 @@ def run_processes(scenario, bag, namespace, stop_grace_s=3.0, checked=None, sign
     params_file = work / "params.yaml"
     scn.to_params_file(scenario, params_file)
     env = dict(os.environ)
-    env.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 200 + 10))
+    env["ROS_DOMAIN_ID"] = run_domain_id()
     env["PYTHONUNBUFFERED"] = "1"
     env[FAILURE_ENV] = str(work)
     env[LAUNCHER_ENV] = str(os.getpid())

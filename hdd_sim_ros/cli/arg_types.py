@@ -25,3 +25,12 @@ positive_int = _checked("a positive integer", int, lambda v: v >= 1)
 positive_float = _checked("a positive number", float, lambda v: v > 0)
 non_negative_float = _checked("a number >= 0", float, lambda v: v >= 0)
 grid_nodes = _checked(f"at least {MIN_GRID_NODES} nodes per side", int, lambda v: v >= MIN_GRID_NODES)
+
+
+def ros_namespace(text):
+    """A valid ROS namespace, absolute (``mysim`` -> ``/mysim``, ``/a/b/`` -> ``/a/b``)."""
+    from hdd_sim_ros.lockstep.namespace import normalize
+    try:
+        return normalize(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).partition(": ")[2]) from None

@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 from hdd_sim_ros import launcher
+from hdd_sim_ros.cli.arg_types import ros_namespace
 from hdd_sim_ros.interface_analysis import interface_lines
 from hdd_sim_ros import scenario as scn
 
@@ -42,7 +43,9 @@ def add_run_options(parser, layout="processes", set_help="override a scenario va
     parser.add_argument("--layout", choices=("processes", "single"), default=layout)
     parser.add_argument("--bag", help="bag folder to create (default bags/<scenario>_<timestamp>)")
     parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE", help=set_help)
-    parser.add_argument("--namespace", default=None, help="ROS namespace of the run (default /hdd_<pid>)")
+    parser.add_argument("--namespace", default=None, type=ros_namespace,
+                        help="ROS namespace of the run, e.g. /lab/run1 (default /hdd_<pid>); one in use in the "
+                             "domain is refused")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plots", nargs="?", const="", default=None, metavar="DIR",
                         help="write PNG plots (default: into the bag folder)")
@@ -67,6 +70,13 @@ def _run(args, signals):
         print(f"hdd-sim run: {scn.locate(exc, args.scenario, args.set)}", file=sys.stderr)
         return 2
     namespace = args.namespace if args.namespace is not None else f"/hdd_{os.getpid()}"
+    if args.layout != "single":   # two runs with one namespace in one domain would corrupt each other
+        from hdd_sim_ros.lockstep.namespace import nodes_under
+        taken = nodes_under(namespace, launcher.run_domain_id())
+        if taken:
+            print(f"hdd-sim run: --namespace {namespace}: in use in ROS domain {launcher.run_domain_id()} by "
+                  f"{', '.join(taken[:3])}{' ...' if len(taken) > 3 else ''}; choose another namespace", file=sys.stderr)
+            return 2
     print(f"hdd-sim run: layout {args.layout}, namespace {namespace or '/'}, bag {bag}", file=sys.stderr)
     run = launcher.run_single if args.layout == "single" else launcher.run_processes
     result = run(scenario, bag / "bag", namespace, checked=checked, signals=signals)

@@ -308,7 +308,7 @@ def load_drive_config(raw: Mapping) -> DriveConfig:
                              "no dimple interface)")
     if "air_bearing" in optional and is_exported(_section(raw, ("haa",))):
         raise ValueError("drive config air_bearing needs the built-in HAA (its slider geometry)")
-    for name, (path, module, cls, _) in _PARTS.items():   # every part's keys now, not at build time
+    for path, module, cls, _ in _PARTS.values():   # every part's keys now, not at build time
         section = _section(raw, path)
         if not is_exported(section):
             _dataclass_from(getattr(importlib.import_module(f"hdd_sim_ros.core.structure.{module}"), cls), section,
