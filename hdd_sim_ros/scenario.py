@@ -93,7 +93,15 @@ def locate(exc, path, assignments=()):
 
 def to_params_file(scenario, path):
     """Write the scenario as a ROS parameters file matching the nodes in any namespace."""
-    doc = {f"/**/{node}": {"ros__parameters": params} for node, params in scenario.items()}
+    from hdd_sim_ros.schemas import node_schemas
+    schemas = node_schemas()
+
+    def typed(node, key, value):   # a float parameter given as 1 is declared DOUBLE: write 1.0
+        fields = {f.name: f for f in schemas[node].fields} if node in schemas else {}
+        kind = fields[key].kind if key in fields else None
+        return float(value) if kind == "float" and isinstance(value, int) and not isinstance(value, bool) else value
+    doc = {f"/**/{node}": {"ros__parameters": {k: typed(node, k, v) for k, v in params.items()}}
+           for node, params in scenario.items()}
     Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
 
 

@@ -227,15 +227,15 @@ class LockstepClock:
             dt_ns = self._advance(dt_ns)
             if self.budget:
                 self.budget -= 1
-            if cfg.real_time_factor > 0:
+            if self.config.real_time_factor > 0:   # live: a parameter set mid-run changes it
                 self._flush_clock()
-                lag = self.t_ns / NS_PER_S / cfg.real_time_factor - (time.monotonic() - wall0)
+                lag = self.t_ns / NS_PER_S / self.config.real_time_factor - (time.monotonic() - wall0)
                 if lag > 0:
                     self._wait(lambda: False, lag)   # paced: keep answering (and beating) meanwhile
             now = time.monotonic()
             if origin is None:
                 origin = (now, self.t_ns)
-            if now - last_progress >= cfg.progress_interval_s:
+            if now - last_progress >= self.config.progress_interval_s:
                 last_progress = now
                 done_ns = self.t_ns - origin[1]
                 eta = (now - origin[0]) * (cfg.duration_ns - self.t_ns) / done_ns if done_ns > 0 \
@@ -344,8 +344,9 @@ def clock_schema():
         Field("max_iterations", "int", 20, minimum=1),
         Field("start_timeout_s", "float", 30.0, minimum=0.0, exclusive_minimum=True),
         Field("step_timeout_s", "float", 5.0, minimum=0.0, exclusive_minimum=True),
-        Field("real_time_factor", "float", 0.0, minimum=0.0, doc="0 = as fast as possible"),
-        Field("progress_interval_s", "float", 2.0, minimum=0.0, exclusive_minimum=True),
+        Field("real_time_factor", "float", 0.0, minimum=0.0, doc="0 = as fast as possible", live=True),
+        Field("progress_interval_s", "float", 2.0, minimum=0.0, exclusive_minimum=True, live=True,
+              doc="seconds between progress lines"),
         Field("autostart", "bool", True, doc="false: wait for the lockstep/start service"),
         Field("advance_steps", "int", 1, minimum=1, doc="steps per lockstep/advance call"),
         Field("observers", "list_str", [], doc="nodes that must be ready before start (the recorder)"),

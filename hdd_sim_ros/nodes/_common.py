@@ -8,7 +8,6 @@ import time
 
 import rclpy
 from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from hdd_sim_ros.lockstep.ros_bus import RosBus
@@ -67,8 +66,13 @@ class NodeProcess:
         signal.signal(signal.SIGHUP, self._on_signal)
         die_with_launcher(self)
         faulthandler.register(signal.SIGUSR1)  # `kill -USR1 <pid>` prints every thread's stack (stuck node)
-        self.node = Node(name, allow_undeclared_parameters=True,
-                         automatically_declare_parameters_from_overrides=True)
+        from hdd_sim_ros.nodes.parameters import SchemaNode
+        from hdd_sim_ros.schemas import node_schemas
+        try:   # parameters declared from the node's schema (nodes/parameters.py), checked on every set
+            self.node = SchemaNode(name, node_schemas()[name], argv)
+        except ValueError as exc:   # a parameter file's value of the wrong type or out of range
+            rclpy.try_shutdown()
+            raise SystemExit(fail(name, exc)) from None
         self.executor = EventsExecutor()
         self.executor.add_node(self.node)
         try:
@@ -80,7 +84,8 @@ class NodeProcess:
         self.stop = True
 
     def params(self):
-        return {k: v.value for k, v in self.node.get_parameters_by_prefix("").items()}
+        """The node's parameters that have a value (those without are the schema's to default)."""
+        return {k: v.value for k, v in self.node.get_parameters_by_prefix("").items() if v.value is not None}
 
     def flush(self, timeout_s=0.5, beat=None):
         """Wait until peers acknowledged what we published (before the process exits);

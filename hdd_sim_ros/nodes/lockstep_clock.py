@@ -40,6 +40,14 @@ def _services(node, clock, advance_steps):
         node.create_service(Trigger, f"lockstep/{name}", handler(action))
 
 
+def _apply_live(clock, changed):
+    """A live parameter set mid-run (checked by the schema already) takes effect at the next step."""
+    import dataclasses
+    live = {p.name: p.value for p in changed if p.name in ("real_time_factor", "progress_interval_s")}
+    if live:
+        clock.config = dataclasses.replace(clock.config, **live)
+
+
 HEARTBEAT_INTERVAL_S = 0.25
 """How often the clock rewrites its heartbeat file (the launcher's watchdog reads its age)."""
 
@@ -88,6 +96,7 @@ def main(args=None):
         clock = LockstepClock(proc.bus, config, heartbeat=heartbeat(params["heartbeat_path"]))
         clock.heartbeat(0, 0)
         clock.paused = not params["autostart"]
+        proc.node.add_post_set_parameters_callback(lambda changed: _apply_live(clock, changed))
         _services(proc.node, clock, params["advance_steps"])
         original_spin = proc.bus.spin
 
