@@ -91,5 +91,25 @@ def test_every_node_declares_its_schema(ros, name):
 def test_every_node_module_has_a_schema():
     from pathlib import Path
     nodes = {p.stem for p in (Path(__file__).parents[1] / "hdd_sim_ros" / "nodes").glob("*.py")
-             if not p.stem.startswith("_") and p.stem != "parameters"}
+             if not p.stem.startswith("_") and p.stem not in ("parameters", "interfaces")}
     assert nodes == set(SCHEMAS), nodes ^ set(SCHEMAS)
+
+
+def test_the_topics_and_services_table_matches_the_code():
+    from pathlib import Path
+
+    from hdd_sim_ros.nodes.interfaces import render
+    text = (Path(__file__).parents[1] / "hdd_sim_ros" / "nodes" / "README.md").read_text()
+    table = text.split("<!-- interfaces:begin -->\n")[1].split("\n<!-- interfaces:end -->")[0]
+    assert table == render(), "regenerate it: python -m hdd_sim_ros.nodes.interfaces"
+
+
+def test_open_prefix_keys_of_the_parameter_file_are_declared(ros, tmp_path):
+    from hdd_sim_ros import scenario as scn
+    path = tmp_path / "params.yaml"
+    scn.to_params_file({"structural_integrator": {"model": "drive", "drive.dimple.contact": True}}, path)
+    node = SchemaNode("structural_integrator", SCHEMAS["structural_integrator"],
+                      argv=["x", "--ros-args", "--params-file", str(path)], context=ros[0])
+    assert node.has_parameter("drive.dimple.contact")
+    assert node.describe_parameter("drive.dimple.contact").dynamic_typing
+    node.destroy_node()
