@@ -181,11 +181,11 @@ def drive_modes_of_run(bag_path, count: int = 30) -> list:
     ``hdd-sim modes`` lists them; empty for other structures or without the scenario."""
     import json
 
-    import yaml
+    from hdd_sim_ros.core.config import load_yaml
     scenario = Path(bag_path).parent / "scenario.yaml"
     if not scenario.exists():
         return []
-    section = (yaml.safe_load(scenario.read_text()) or {}).get("structural_integrator", {}).get("ros__parameters", {})
+    section = (load_yaml(scenario.read_text()) or {}).get("structural_integrator", {}).get("ros__parameters", {})
     if section.get("model") != "drive":
         return []
     from hdd_sim_ros.cli.modes import run_modes

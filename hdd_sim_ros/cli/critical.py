@@ -141,8 +141,11 @@ def resolve_variants(args):
         raise scn.ScenarioError(f"--start-g {args.start_g:g} is above --max-g {args.max_g:g}")
     out = []
     for label, path, sets in specs:
-        scenario = scn.apply_overrides(scn.load(path), list(args.set) + sets)
         where = f"{path}" + (f" ({label})" if label != Path(path).stem else "")
+        try:
+            scenario = scn.apply_overrides(scn.load(path), list(args.set) + sets)
+        except ValueError as exc:
+            raise scn.ScenarioError(scn.locate(exc, where, list(args.set) + sets)) from None
         _check_coupled(where, scenario)
         start = float(scenario.get("shock_generator", {}).get("start_ms", 0.0) or 0.0)
         pulse = args.pulse_ms[0]
@@ -150,7 +153,7 @@ def resolve_variants(args):
         try:
             launcher.check(probe)
         except ValueError as exc:
-            raise scn.ScenarioError(f"{where}: {exc}") from None
+            raise scn.ScenarioError(scn.locate(exc, where, list(args.set) + sets)) from None
         out.append((label, scenario, scenario_hash(scenario, PROBE_KEYS), start))
     return out
 
