@@ -84,7 +84,7 @@ def locate(exc, path, assignments=()):
     field = getattr(exc, "field", None)
     for item in reversed(list(assignments or ())):
         key = str(item).partition("=")[0].strip()
-        if field and (key == field or key.removeprefix(".ros__parameters") == field):
+        if field and field in (key, key.replace(".ros__parameters.", ".", 1)):
             return f"--set {item}: {text}"
     if text.startswith((f"scenario {path}", "--set ")):
         return text

@@ -228,3 +228,13 @@ def test_every_scenario_field_is_read_by_its_consumer(tmp_path, monkeypatch):
     unread = [f"{name}.{f.name}" for name, schema in node_schemas().items() for f in schema.fields
               if (name, f.name) not in seen and f.name not in launcher_only.get(name, ())]
     assert not unread, f"validated but never read by their consumer: {', '.join(unread)}"
+
+
+@pytest.mark.parametrize("where, value, needle", [
+    ("rails[1].polygon_mm", [[0.1, 0.1], [0.2, 0.1]], "rails[1] ('leading_pad').polygon_mm: needs >= 3 vertices"),
+    ("rails[1].polygon_mm", [[0.1, 0.1], [0.9, 0.1], [0.2, 0.3]], "rails[1] ('leading_pad').polygon_mm[1]: vertex"),
+])
+def test_geometry_messages_use_the_file_names(where, value, needle):
+    with pytest.raises(ConfigError) as err:
+        slider_file.load_slider(FEMTO, {where: value})
+    assert needle in str(err.value) and str(FEMTO) in str(err.value), str(err.value)

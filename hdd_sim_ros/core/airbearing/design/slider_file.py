@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -335,8 +336,30 @@ def _disk_zones(zones, geometry, conditions) -> ZonedDisk:
                      conditions.omega_rad_s)
 
 
+FILE_NAMES = [(re.compile(pattern), name) for pattern, name in (
+    (r"\.polygon\b(?!_)", ".polygon_mm"), (r"\.plane_depths\b(?!_)", ".plane_depths_um"),
+    (r"\.depth\b(?!_)", ".depth_um"), (r"\.distance\b(?!_)", ".distance_um"), (r"\.recess\b(?!_)", ".recess_um"),
+    (r"\btfc\.map\.height\b(?!_)", "tfc.map.height_nm"), (r"\bslider\.(length|width|thickness)_m\b", r"slider.\1_mm"),
+    (r"\bconditions\.(rpm|slip|shear_moment)\b", r"operating.\1"), (r"\bconditions\.radius_m\b", "operating.radius_mm"))]
+"""The geometry's SI names in its messages -> the design file's names (``rails[0].polygon`` ->
+``rails[0].polygon_mm``): the file's ranges are checked first, these are the checks that need
+the whole design (polygons, planes, walls)."""
+
+
 def case_from_dict(raw: dict, source: str = "") -> SliderCase:
-    """Validated SliderCase from an already parsed YAML mapping."""
+    """Validated SliderCase from an already parsed YAML mapping; messages name the file's keys."""
+    try:
+        return _case_from_dict(raw, source)
+    except ConfigError:
+        raise
+    except ValueError as exc:
+        text = str(exc)
+        for pattern, name in FILE_NAMES:
+            text = pattern.sub(name, text)
+        raise ConfigError(text) from None
+
+
+def _case_from_dict(raw: dict, source: str = "") -> SliderCase:
     _check_section(raw, "", "")
     geometry = _geometry(raw)
     conditions = _conditions(raw["operating"])
