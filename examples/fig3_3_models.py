@@ -77,7 +77,14 @@ def run_models(out_dir, extra=(), layout="single", models=MODELS, coupled=False)
     return results
 
 
-def plot(results, out_dir):
+def shock_label(extra=(), coupled=False):
+    """'400 G / 2 ms' of the scenario the models run (after ``extra``)."""
+    base = scn.load(COUPLED if coupled else SCENARIO)
+    shock = scn.section(scn.apply_overrides(base, list(extra)), "shock_generator")
+    return f"{float(shock['amplitude_g']):g} G / {float(shock['pulse_width_ms']):g} ms"
+
+
+def plot(results, out_dir, shock="400 G / 2 ms"):
     """Write the two PNGs; return their paths."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -98,7 +105,7 @@ def plot(results, out_dir):
                     label=f"Case {numbers.get(model, '?')} ({model})")
         ax.set_xlabel("time [ms]")
         ax.set_ylabel("displacement [um]  (+z: head toward disk)")
-        ax.set_title(f"{title}\n400 G / 2 ms positive half-sine shock")
+        ax.set_title(f"{title}\n{shock} half-sine shock")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
         fig.tight_layout()
@@ -120,7 +127,7 @@ def main(argv=None):
     except (ValueError, RuntimeError) as exc:
         print(f"fig3_3_models: {exc}", file=sys.stderr)
         return 2
-    for path in plot(results, args.out):
+    for path in plot(results, args.out, shock_label(args.set, args.coupled)):
         print(path)
     w = {m: r[1] for m, r in results.items()}
     peak = max(np.abs(v).max() for v in w.values())
@@ -141,8 +148,9 @@ def clearance_table(results, out_dir):
     fig = Figure(figsize=(7.0, 4.2), dpi=110)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
-    rows = ["| model | peak disk w at slider (um) | peak relative displacement (nm) | min clearance (nm) at (ms) | "
-            "dimple opened | failure |", "|---|---|---|---|---|---|"]
+    rows = ["| model | peak disk w at slider (um) | peak relative displacement (nm) | rms relative displacement "
+            "over the pulse (nm) | min clearance (nm) at (ms) | dimple opened | failure |",
+            "|---|---|---|---|---|---|---|"]
     numbers = dict(MODELS)
     for model, (_t, w, s, _run) in results.items():
         bag = Path(out_dir) / model / "bag"
@@ -150,7 +158,11 @@ def clearance_table(results, out_dir):
         ax.plot(t_c * 1e3, c * 1e9, linewidth=1.0, label=f"Case {numbers[model]} ({model})")
         summary = interface_summary(bag)
         failure = summary["failure"]
-        rows.append(f"| {numbers[model]} {model} | {np.abs(w).max() * 1e6:.1f} | {np.abs(s - w).max() * 1e9:.1f} | "
+        t_a, a = histories(bag)["shock/acceleration"]
+        during = np.interp(_t, t_a, np.abs(a)) > 0
+        rms = np.sqrt(np.mean((s - w)[during] ** 2))
+        rows.append(f"| {numbers[model]} {model} | {np.abs(w).max() * 1e6:.1f} | {np.abs(s - w).max() * 1e9:.2f} | "
+                    f"{rms * 1e9:.2f} | "
                     f"{summary['min_clearance_nm']:.2f} at {summary['min_clearance_time_ms']:.3f} | "
                     f"{summary.get('dimple_opened')} | "
                     f"{'none' if failure is None else failure['mechanism'] + ' at ' + format(failure['time_ms'], '.3f')} |")
