@@ -31,6 +31,7 @@ MODULE_KEYS = {
     "sensor_msgs": "sensor_msgs",
     "rosgraph_msgs": "rosgraph_msgs",
     "diagnostic_msgs": "diagnostic_msgs",
+    "rcl_interfaces": "rcl_interfaces",
     "ament_index_python": "ament_index_python",
     "launch": "launch",
     "launch_ros": "launch_ros",

@@ -1,9 +1,9 @@
-"""YAML with YAML 1.2 numbers: the one reader of every configuration file and ``--set`` value.
+r"""YAML with YAML 1.2 numbers: the one reader of every configuration file and ``--set`` value.
 
 PyYAML resolves plain scalars by YAML 1.1 rules, under which ``4e2`` and ``1e-3`` (no dot)
 are strings; YAML 1.2, ROS's parameter parser and Python's ``float()`` read them as numbers.
 :class:`Loader` replaces the float resolver with the YAML 1.2 core schema's
-(``[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?``, plus ``.inf`` and ``.nan``); the
+(``[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?``, plus ``.inf`` and ``.nan``); the
 rest of the safe loader (mappings, lists, ``true``/``false``, ints) is unchanged.
 """
 import re
