@@ -27,6 +27,8 @@ def test_invalid_namespace_is_refused_in_one_line(cli_here, tmp_path, text):
 def test_namespace_in_use_in_the_domain_is_refused_at_start(cli_here, tmp_path, monkeypatch):
     import rclpy
     from conftest import cli_env
+    from hdd_sim_ros.lockstep import namespace
+    monkeypatch.setattr(namespace, "DISCOVERY_S", 10.0)   # a loaded test machine discovers slowly
     domain = cli_env()["ROS_DOMAIN_ID"]
     monkeypatch.setenv("ROS_DOMAIN_ID", domain)
     monkeypatch.setenv("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
@@ -34,7 +36,8 @@ def test_namespace_in_use_in_the_domain_is_refused_at_start(cli_here, tmp_path, 
     rclpy.init(context=context, domain_id=int(domain))
     other = rclpy.create_node("shock_generator", namespace="/lab/run1", context=context)
     try:
-        assert nodes_under("/lab", domain, discovery_s=3.0) == ["/lab/run1/shock_generator"]
+        assert nodes_under("/lab", domain, discovery_s=10.0) == ["/lab/run1/shock_generator"]
+        assert nodes_under("/", domain, discovery_s=0.5, names=("lockstep_clock",)) == []   # root: only the run's names
         proc = cli_here(["run", SCENARIO, "--bag", tmp_path / "run", "--namespace", "lab/run1"])
         assert proc.returncode == 2, proc.stderr
         assert "--namespace /lab/run1: in use" in proc.stderr and "/lab/run1/shock_generator" in proc.stderr

@@ -97,7 +97,9 @@ def _run(args, signals):
     if args.layout != "single" and not only:   # two runs with one namespace in one domain would corrupt
         from hdd_sim_ros.lockstep.namespace import nodes_under   # each other (a split run's parts share it)
         in_domain = str(domain) if domain is not None else launcher.run_domain_id()
-        taken = nodes_under(namespace, in_domain) if not getattr(args, "print_launch", False) else []
+        from hdd_sim_ros.schemas import node_schemas
+        taken = [] if getattr(args, "print_launch", False) else nodes_under(namespace, in_domain,
+                                                                            names=tuple(node_schemas()))
         if taken:
             print(f"hdd-sim run: --namespace {namespace}: in use in ROS domain {in_domain} by "
                   f"{', '.join(taken[:3])}{' ...' if len(taken) > 3 else ''}; choose another namespace", file=sys.stderr)

@@ -16,7 +16,8 @@ TOKEN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
 MAX_LENGTH = 255   # rmw's namespace limit (RMW_NAMESPACE_MAX_LENGTH, less room for node names)
 
 DISCOVERY_S = 1.0
-"""How long the graph is watched for nodes of another run before a run starts."""
+"""How long the graph is watched for nodes of another run before a run starts (it stops at the
+first one found; a loaded host may discover later: the check is a guard, not a lock)."""
 
 
 def normalize(text):
@@ -35,8 +36,11 @@ def normalize(text):
     return "/" + body
 
 
-def nodes_under(namespace, domain_id, discovery_s=DISCOVERY_S):
-    """Full names of the nodes of domain ``domain_id`` whose namespace is ``namespace`` or below it."""
+def nodes_under(namespace, domain_id, discovery_s=None, names=()):
+    """Full names of the nodes of domain ``domain_id`` whose namespace is ``namespace`` or below it.
+
+    The root namespace ``/`` holds every other tool of a lab: there only nodes called ``names``
+    (the run's own) count."""
     import os
     import time
 
@@ -48,11 +52,18 @@ def nodes_under(namespace, domain_id, discovery_s=DISCOVERY_S):
         node = rclpy.create_node("hdd_sim_namespace_probe", context=context,
                                  start_parameter_services=False, enable_rosout=False)
         ns = namespace.rstrip("/")
+
+        def taken(name, n_ns):
+            if name == "hdd_sim_namespace_probe":
+                return False
+            if not ns:
+                return n_ns == "/" and name in names
+            return n_ns == ns or n_ns.startswith(ns + "/")
         found = []
-        deadline = time.monotonic() + discovery_s
+        deadline = time.monotonic() + (DISCOVERY_S if discovery_s is None else discovery_s)
         while time.monotonic() < deadline and not found:
             found = sorted(f"{n_ns.rstrip('/')}/{name}" for name, n_ns in node.get_node_names_and_namespaces()
-                           if name != "hdd_sim_namespace_probe" and (n_ns == ns or n_ns.startswith(ns + "/")))
+                           if taken(name, n_ns))
             time.sleep(0.05)
         node.destroy_node()
         return found
