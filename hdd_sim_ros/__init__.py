@@ -18,8 +18,9 @@ Layers (../shared/DESIGN.md)
     one thin rclpy node per participant, plus the bag recorder and player.
 ``bag/``, ``recorder.py``
     rosbag2 writing and reading with ``rosbags``.
-``cli/``, ``launcher.py``, ``scenario.py``
-    ``hdd-sim`` (one module per verb), the launcher of a node graph, scenario files.
+``cli/``, ``launcher.py``, ``scenario.py``, ``schemas.py``
+    ``hdd-sim`` (one module per verb), the launcher of a node graph, scenario files (in the
+    dialect of ``core/config``), every node's parameter schema (what the nodes declare).
 ``analysis.py``, ``plots.py``, ``airbearing_plots.py``, ``units.py``
     bag analysis, PNG plots, the unit constants used at the edges.
 """

@@ -39,6 +39,10 @@ Packages
     The only place that joins the structure and the air bearing (the drive plant with its
     gap rows and linear stand-in, the op-shock of the interface); :mod:`.structure` and
     :mod:`.airbearing` never import each other (``test/test_layout.py``).
+:mod:`.config`
+    The one configuration dialect of every file: YAML 1.2 numbers, the ``--set`` applier,
+    typed sections (scenarios, drive files and slider designs use it alike; PyYAML is
+    imported here only, in :mod:`.config.yaml12`, and in the slider writer).
 :mod:`.validate`
     The shared "must be a positive number" check.
 
