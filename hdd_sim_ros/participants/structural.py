@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from hdd_sim_ros.core.config import read_yaml
+from hdd_sim_ros.core.config import Section, fields_of_dataclass, read_yaml
 from hdd_sim_ros.core.coupled import drive_plant
 from hdd_sim_ros.core.coupled.interface import GapCoupling, InterfaceStep, film_drift
 from hdd_sim_ros.participants import drive_outputs
@@ -82,11 +82,8 @@ SCHEMA = Schema("structural_integrator", (
 def lumped_params(cfg):
     """The LumpedDriveParams of a checked section's ``lumped.<field>`` overrides."""
     overrides = {k.removeprefix("lumped."): v for k, v in cfg.items() if k.startswith("lumped.")}
-    valid = lumped_model.LumpedDriveParams.__dataclass_fields__
-    unknown = sorted(set(overrides) - set(valid))
-    if unknown:
-        raise ScenarioError(f"structural_integrator.lumped.{unknown[0]}: unknown; valid: {', '.join(valid)}")
-    return lumped_model.LumpedDriveParams(**{k: float(v) for k, v in overrides.items()})
+    section = Section("structural_integrator.lumped", fields_of_dataclass(lumped_model.LumpedDriveParams))
+    return lumped_model.LumpedDriveParams(**{k: float(v) for k, v in section.parse(overrides).items()})
 
 
 def load_model(cfg):
