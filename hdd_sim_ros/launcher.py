@@ -145,6 +145,8 @@ def check(scenario):
     Returns ``(clock config, {participant name: component})``: the components are built
     (models loaded) once here and reused by the single layout.
     """
+    from hdd_sim_ros.schemas import check_sections
+    check_sections(scenario)   # no unknown section, and every section's values typed and in range
     cfg, _ = clock_config(scn.section(scenario, CLOCK))
     unknown = [n for n in cfg.participants if n not in PARTICIPANTS]
     if unknown:
@@ -192,10 +194,15 @@ def step_topics(components):
 def _recorder_params(scenario, components, cfg):
     """The recorder's section plus what the launcher decides: per-step topics, ack stride."""
     from hdd_sim_ros.recorder import SCHEMA
-    params = dict(SCHEMA.parse(scn.section(scenario, RECORDER)))
+    params = SCHEMA.parse(scn.section(scenario, RECORDER))   # a new dict
     params["step_topics"] = step_topics(components)
     params["ack_every_steps"] = max(1, cfg.window_steps // 4)
     return params
+
+
+def run_domain_id():
+    """The ROS domain of a processes run: ``ROS_DOMAIN_ID`` if set, else one from the launcher's pid."""
+    return os.environ.get("ROS_DOMAIN_ID") or str(os.getpid() % 200 + 10)
 
 
 def prepare_bag_dir(bag):
@@ -351,9 +358,7 @@ def process_plan(scenario, bag, namespace, checked=None, only=None, domain_id=No
     params_file = work / "params.yaml"
     scn.to_params_file(scenario, params_file)
     env = dict(os.environ)
-    if domain_id is not None:
-        env["ROS_DOMAIN_ID"] = str(domain_id)
-    env.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 200 + 10))
+    env["ROS_DOMAIN_ID"] = str(domain_id) if domain_id is not None else run_domain_id()
     env["PYTHONUNBUFFERED"] = "1"
     env[FAILURE_ENV] = str(work)
     env[LAUNCHER_ENV] = str(os.getpid())

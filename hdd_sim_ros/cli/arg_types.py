@@ -28,3 +28,12 @@ grid_nodes = _checked(f"at least {MIN_GRID_NODES} nodes per side", int, lambda v
 ROS_DOMAIN_IDS = range(0, 233)
 """Domain ids a ROS 2 (Fast DDS) participant accepts: 0..232."""
 domain_id = _checked("a ROS domain id 0..232", int, lambda v: v in ROS_DOMAIN_IDS)
+
+
+def ros_namespace(text):
+    """A valid ROS namespace, absolute (``mysim`` -> ``/mysim``, ``/a/b/`` -> ``/a/b``)."""
+    from hdd_sim_ros.lockstep.namespace import normalize
+    try:
+        return normalize(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).partition(": ")[2]) from None

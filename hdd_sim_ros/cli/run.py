@@ -38,7 +38,7 @@ import time
 from pathlib import Path
 
 from hdd_sim_ros import launcher
-from hdd_sim_ros.cli.arg_types import domain_id
+from hdd_sim_ros.cli.arg_types import domain_id, ros_namespace
 from hdd_sim_ros.interface_analysis import interface_lines
 from hdd_sim_ros import scenario as scn
 
@@ -62,7 +62,9 @@ def add_run_options(parser, layout="processes", set_help="override a scenario va
     parser.add_argument("--layout", choices=("processes", "single"), default=layout)
     parser.add_argument("--bag", help="bag folder to create (default bags/<scenario>_<timestamp>)")
     parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE", help=set_help)
-    parser.add_argument("--namespace", default=None, help="ROS namespace of the run (default /hdd_<pid>)")
+    parser.add_argument("--namespace", default=None, type=ros_namespace,
+                        help="ROS namespace of the run, e.g. /lab/run1 (default /hdd_<pid>); one in use in the "
+                             "domain is refused")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plots", nargs="?", const="", default=None, metavar="DIR",
                         help="write PNG plots (default: into the bag folder)")
@@ -89,9 +91,19 @@ def _run(args, signals):
         bag = Path(args.bag) if args.bag else Path("bags") / f"{Path(args.scenario).stem}_{time.strftime('%Y%m%d_%H%M%S')}_{os.getpid()}"
         bag = launcher.prepare_bag_dir(bag)
     except ValueError as exc:
-        print(f"hdd-sim run: {exc}", file=sys.stderr)
+        print(f"hdd-sim run: {scn.locate(exc, args.scenario, args.set)}", file=sys.stderr)
         return 2
     namespace = args.namespace if args.namespace is not None else f"/hdd_{os.getpid()}"
+    if args.layout != "single" and not only:   # two runs with one namespace in one domain would corrupt
+        from hdd_sim_ros.lockstep.namespace import nodes_under   # each other (a split run's parts share it)
+        in_domain = str(domain) if domain is not None else launcher.run_domain_id()
+        from hdd_sim_ros.schemas import node_schemas
+        taken = [] if getattr(args, "print_launch", False) else nodes_under(namespace, in_domain,
+                                                                            names=tuple(node_schemas()))
+        if taken:
+            print(f"hdd-sim run: --namespace {namespace}: in use in ROS domain {in_domain} by "
+                  f"{', '.join(taken[:3])}{' ...' if len(taken) > 3 else ''}; choose another namespace", file=sys.stderr)
+            return 2
     if getattr(args, "print_launch", False):
         return _print_launch(args, scenario, checked, bag, namespace, only)
     here = f", only {','.join(only)}" if only else ""

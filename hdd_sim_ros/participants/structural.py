@@ -28,9 +28,9 @@ import dataclasses
 from pathlib import Path
 
 import numpy as np
-import yaml
 from sensor_msgs.msg import JointState
 
+from hdd_sim_ros.core.config import Section, fields_of_dataclass, read_yaml
 from hdd_sim_ros.core.coupled import drive_plant
 from hdd_sim_ros.core.coupled.interface import GapCoupling, InterfaceStep, film_drift
 from hdd_sim_ros.participants import drive_outputs
@@ -82,11 +82,8 @@ SCHEMA = Schema("structural_integrator", (
 def lumped_params(cfg):
     """The LumpedDriveParams of a checked section's ``lumped.<field>`` overrides."""
     overrides = {k.removeprefix("lumped."): v for k, v in cfg.items() if k.startswith("lumped.")}
-    valid = lumped_model.LumpedDriveParams.__dataclass_fields__
-    unknown = sorted(set(overrides) - set(valid))
-    if unknown:
-        raise ScenarioError(f"structural_integrator.lumped.{unknown[0]}: unknown; valid: {', '.join(valid)}")
-    return lumped_model.LumpedDriveParams(**{k: float(v) for k, v in overrides.items()})
+    section = Section("structural_integrator.lumped", fields_of_dataclass(lumped_model.LumpedDriveParams))
+    return lumped_model.LumpedDriveParams(**{k: float(v) for k, v in section.parse(overrides).items()})
 
 
 def load_model(cfg):
@@ -99,9 +96,9 @@ def load_model(cfg):
     if cfg["model"] == "npz":
         return structural_model.load_npz(path)
     try:
-        spec = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ScenarioError(f"structural_integrator.model_path: cannot read {path}: {exc}") from None
+        spec = read_yaml(path, "Matrix Market spec")
+    except ValueError as exc:
+        raise ScenarioError(f"structural_integrator.model_path: {exc}", "structural_integrator.model_path") from None
     return structural_model.load_matrix_market(spec, path.parent)
 
 
