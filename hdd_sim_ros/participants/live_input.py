@@ -10,7 +10,7 @@ sample is checked, and every rejection is reported on ``shock/diagnostics``
    :mod:`hdd_sim_ros.lockstep.sender_aware`) is rejected, and the second publisher is
    reported with its GID and node as soon as it is seen (graph or sample).
 2. **A valid stamp** (``header.stamp.nanosec`` below 1e9: :func:`~hdd_sim_ros.core.shock.stamp_seconds`),
-   a finite value within ``live_max_abs_g``, a stamp later than the previous accepted one
+   a finite value within ``max_abs_g``, a stamp later than the previous accepted one
    and not far ahead of it (``live_max_ahead_s`` plus the wall time since it arrived): a
    bad sample is rejected without becoming the reference for the next ones.
 3. **No silent interpolation over missing samples.** A gap wider than ``live_max_gap_s``
@@ -63,7 +63,7 @@ class LiveInput:
         self.cfg = cfg
         self.topic = cfg["live_topic"]
         self.buffer = shock.LiveSampleBuffer(
-            g_to_m_s2(cfg["live_max_abs_g"]), max_ahead_s=cfg["live_max_ahead_s"],
+            g_to_m_s2(cfg["max_abs_g"]), max_ahead_s=cfg["live_max_ahead_s"],
             max_gap_s=cfg["live_max_gap_s"], allow_gaps=cfg["live_allow_gaps"])
         self.owner = None          # GID of the run's publisher (that of the first accepted sample)
         self.publishers = {}       # GID -> node of every publisher seen on the topic

@@ -8,7 +8,7 @@ to the run's namespace unless it starts with ``/``).
 
 Live samples (``linear_acceleration`` along ``live_axis``, times from ``header.stamp``) are
 checked before use by :class:`~hdd_sim_ros.participants.live_input.LiveInput` (one
-publisher, valid stamps, finite values within ``live_max_abs_g``, stamps increasing and
+publisher, valid stamps, finite values within ``max_abs_g``, stamps increasing and
 not far ahead, no gap wider than ``live_max_gap_s`` unless ``live_allow_gaps``); every
 rejection is reported on ``shock/diagnostics`` (diagnostic_msgs/DiagnosticArray) and no
 rejected sample is used. The first accepted sample is simulation time 0; a step at time t
@@ -36,7 +36,9 @@ SCHEMA = Schema("shock_generator", (
     Field("accel_unit", "str", "m/s^2", choices=shock.ACCEL_UNITS),
     Field("live_topic", "str", "accelerometer/imu", doc="relative names are under the run's namespace"),
     Field("live_axis", "str", "z", choices=("x", "y", "z")),
-    Field("live_max_abs_g", "float", 5000.0, minimum=0.0, exclusive_minimum=True),
+    Field("max_abs_g", "float", 5000.0, minimum=0.0, exclusive_minimum=True,
+          doc="largest plausible |acceleration| of a tabulated or live input; beyond it the file is "
+              "refused or the sample rejected (sensor overload or unit mix-up)"),
     Field("live_timeout_s", "float", 2.0, minimum=0.0, exclusive_minimum=True,
           doc="no usable sample for this long while a step waits stops the run"),
     Field("live_max_ahead_s", "float", 1.0, minimum=0.0, exclusive_minimum=True,
@@ -57,7 +59,8 @@ def make_pulse(cfg):
     if cfg["shape"] == "tabulated":
         if not cfg["csv_path"]:
             raise ValueError("shock_generator.csv_path: required when shape is 'tabulated'")
-        return shock.load_profile_csv(cfg["csv_path"], accel_unit=cfg["accel_unit"], start_s=start_s)
+        return shock.load_profile_csv(cfg["csv_path"], accel_unit=cfg["accel_unit"], start_s=start_s,
+                                      max_abs_m_s2=g_to_m_s2(cfg["max_abs_g"]))
     return None
 
 

@@ -34,6 +34,8 @@ class TabulatedProfile:
         Sample accelerations in m/s^2, finite.
     start_s : float, optional
         Shift in s added to every sample time (>= 0), default 0.
+    max_abs_m_s2 : float, optional
+        Largest plausible ``|acceleration|`` in m/s^2; None (default): no limit.
 
     Raises
     ------
@@ -135,8 +137,8 @@ def _is_number(cell: str) -> bool:
     return True
 
 
-def load_profile_csv(path, accel_unit: str = "m/s^2",
-                     start_s: float = 0.0) -> TabulatedProfile:
+def load_profile_csv(path, accel_unit: str = "m/s^2", start_s: float = 0.0,
+                     max_abs_m_s2: float | None = None) -> TabulatedProfile:
     """Read a tabulated shock profile from a two-column text file.
 
     File format:
@@ -149,7 +151,10 @@ def load_profile_csv(path, accel_unit: str = "m/s^2",
     * the first remaining line is a header, and skipped, when none of its
       cells is a number (e.g. ``time_s, accel_g``); a line that mixes
       numbers and text is an error, not a header;
-    * times must be strictly increasing.
+    * times are >= 0 (the profile's own origin; ``start_s`` shifts it) and strictly
+      increasing;
+    * with ``max_abs_m_s2``, no ``|acceleration|`` above it (a sensor overload or a unit
+      mix-up).
 
     Parameters
     ----------
@@ -160,6 +165,8 @@ def load_profile_csv(path, accel_unit: str = "m/s^2",
         :func:`hdd_sim_ros.units.g_to_m_s2`. Default ``"m/s^2"``.
     start_s : float, optional
         Shift in s added to every sample time (>= 0), default 0.
+    max_abs_m_s2 : float, optional
+        Largest plausible ``|acceleration|`` in m/s^2; None (default): no limit.
 
     Returns
     -------
@@ -172,9 +179,9 @@ def load_profile_csv(path, accel_unit: str = "m/s^2",
         If ``accel_unit`` is unknown (the valid ones are listed), the file is
         missing or unreadable (the path is named), a cell is not a number
         (line and column named), a line does not have exactly 2 columns
-        (line named), a value is not finite (line and column named), time is
-        not strictly increasing (line named), or fewer than 2 data rows
-        remain.
+        (line named), a value is not finite or out of range (line and column
+        named), time is negative or not strictly increasing (line named), or
+        fewer than 2 data rows remain.
     """
     unit = str(accel_unit).strip().lower()
     if unit not in ACCEL_UNITS:
@@ -230,6 +237,17 @@ def load_profile_csv(path, accel_unit: str = "m/s^2",
                     "not finite"
                 )
             row.append(value)
+        if row[0] < 0.0:
+            raise ValueError(
+                f"{where}, column 1 (time): {row[0]!r} s is negative; the profile's "
+                "times start at 0 (shift the profile with start_ms)"
+            )
+        limit = None if max_abs_m_s2 is None else (max_abs_m_s2 / g_to_m_s2(1.0) if unit == "g" else max_abs_m_s2)
+        if limit is not None and abs(row[1]) > limit:
+            raise ValueError(
+                f"{where}, column 2 (acceleration): |{row[1]!r}| {unit} is above the limit "
+                f"{limit:g} {unit} (max_abs_g; a sensor overload or a unit mix-up?)"
+            )
         if times and row[0] <= times[-1]:
             raise ValueError(
                 f"{where}: time {row[0]!r} s is not greater than the time "

@@ -57,6 +57,7 @@ Remaining modelling differences from CML Air (what a user comparing numbers must
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from pathlib import Path
 
 from hdd_sim_ros.core.airbearing.design.conditions import AirProperties, OperatingConditions
@@ -101,6 +102,26 @@ class _Tokens:
         return [ln for ln in self.lines[line:] if ln.strip()]
 
 
+CML_NAMES = {"slider.length_m": "L", "slider.width_m": "W", "slider.thickness_m": "thickness",
+             "conditions.rpm": "RPMs", "conditions.radius_m": "radii(m)", "conditions.skew_rad": "skews(deg)",
+             "conditions.preload_n": "f0(kg)"}
+"""This importer's field names -> the CML file's own headers, for messages."""
+
+
+@contextmanager
+def _named(path):
+    """Re-raise a ValueError of the design's own checks naming the CML file and its header."""
+    try:
+        yield
+    except ValueError as exc:
+        text = str(exc)
+        for ours, theirs in CML_NAMES.items():
+            if text.startswith(ours + ":"):
+                text = f"{theirs}{text[len(ours):]}"
+                break
+        raise ValueError(f"{path}: {text}") from None
+
+
 def read_rail_dat(path) -> SliderGeometry:
     """Parse a CML ``rail.dat`` into a :class:`SliderGeometry` (walls named ``wall1``...)."""
     path = Path(path)
@@ -141,8 +162,9 @@ def read_rail_dat(path) -> SliderGeometry:
         edge_walls = tuple(f"wall{w}" if w else None for w in idx) if any(idx) else None
         rails.append(Rail(f"rail{i + 1}", verts, depth[0] if istep != 0 else None,
                           tuple(depth) if istep == 0 else None, edge_walls))
-    return SliderGeometry(L, W, T, tuple(rails), tuple(walls), taper_len, taper_ang, base, crown, camber, twist,
-                          None, poi, lines[0].strip())
+    with _named(path):
+        return SliderGeometry(L, W, T, tuple(rails), tuple(walls), taper_len, taper_ang, base, crown, camber,
+                              twist, None, poi, lines[0].strip())
 
 
 class _RunDat:
@@ -242,10 +264,11 @@ def read_run_dat(path, run: int = 0) -> tuple[OperatingConditions, InterfaceForc
         air = standard_air(extra.get("temperature", 25.0))
     else:
         air = AirProperties(p0, mfp, mu)
-    conditions = OperatingConditions(
-        rpm=rpm, radius_m=radius, skew_rad=math.radians(skew_deg), preload_n=f0 * CML_GRAVITY_M_S2,
-        load_offset_x_m=xf0, load_offset_y_m=yf0, pitch_torque_nm=torques[0] * NM_PER_UNM,
-        roll_torque_nm=torques[1] * NM_PER_UNM, air=air, slip=SLIP_CODES[slip_code], shear_moment=True)
+    with _named(path):
+        conditions = OperatingConditions(
+            rpm=rpm, radius_m=radius, skew_rad=math.radians(skew_deg), preload_n=f0 * CML_GRAVITY_M_S2,
+            load_offset_x_m=xf0, load_offset_y_m=yf0, pitch_torque_nm=torques[0] * NM_PER_UNM,
+            roll_torque_nm=torques[1] * NM_PER_UNM, air=air, slip=SLIP_CODES[slip_code], shear_moment=True)
     contact = rd.section("contact")
     icmodel, sigma, density, ham_a, ham_b = rd.values(contact, "icmodel", "partial contact model")[:5]
     radius_asp, young, _yield, volt = rd.values(contact, "rdsasp", "asperity radius, modulus")[:4]
