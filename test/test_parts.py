@@ -199,7 +199,8 @@ def test_dimple_unload_per_g_is_the_propped_cantilever_reaction():
     q (3 L / 8 + a + 3 a^2 / (4 L)) whatever the bending stiffness (beam theory, superposition
     of cantilever deflections); 1 % for the plate strip's shear and anticlastic terms."""
     import dataclasses
-    from hdd_sim_ros.core.structure.parts_actuator import G_STANDARD, dimple_unload_per_g
+    from hdd_sim_ros.core.structure.parts_actuator import dimple_unload_per_g
+    from hdd_sim_ros.units import STANDARD_GRAVITY_M_S2 as G_STANDARD
     from hdd_sim_ros.core.structure.parts_builder import Material
     t, w = 80e-6, 2.0e-3
     p = dataclasses.replace(
@@ -215,6 +216,7 @@ def test_dimple_unload_per_g_is_the_propped_cantilever_reaction():
 def test_default_haa_lifts_off_at_523_g():
     """The default HAA keeps the femto's 1.5 gf preload at the dimple up to 523 G quasi-static
     (config/drives/README.md: the load beam was sized for it; 1 %)."""
-    from hdd_sim_ros.core.structure.parts_actuator import G_STANDARD, dimple_unload_per_g
+    from hdd_sim_ros.core.structure.parts_actuator import dimple_unload_per_g
+    from hdd_sim_ros.units import STANDARD_GRAVITY_M_S2 as G_STANDARD
     lift_off_g = 1.5e-3 * G_STANDARD / dimple_unload_per_g()
     assert abs(lift_off_g / 523.0 - 1) < 0.01

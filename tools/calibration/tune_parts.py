@@ -31,6 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from hdd_sim_ros.core.structure.parts_actuator import HAAParams, build_haa, dimple_unload_per_g  # noqa: E402
 from hdd_sim_ros.core.structure.parts_base import BasePlateParams, build_base_plate  # noqa: E402
+from hdd_sim_ros.units import STANDARD_GRAVITY_M_S2  # noqa: E402
 
 
 def lowest_modes(K, M, count):
@@ -182,7 +183,7 @@ def tune(name):
         print(f"   {got:8.1f} Hz  {lab:9s} {want}")
     if name == "haa":
         unload = dimple_unload_per_g(haa_params(x))
-        print(f"   dimple unload {unload * 1e3:.4f} mN/G: G-lift-off {1.5e-3 * 9.80665 / unload:.0f} G at 1.5 gf")
+        print(f"   dimple unload {unload * 1e3:.4f} mN/G: G-lift-off {1.5e-3 * STANDARD_GRAVITY_M_S2 / unload:.0f} G at 1.5 gf")
     return x
 
 

@@ -68,11 +68,9 @@ import scipy.sparse.linalg as spla
 from hdd_sim_ros.core.structure.component import Component
 from hdd_sim_ros.core.structure.parts_builder import (ALUMINIUM, KINDS6, STAINLESS, Material, PartBuilder, RayleighDamping, axis_grid,
                             check_positive, rect_section, strip_mesh)
+from hdd_sim_ros.units import STANDARD_GRAVITY_M_S2
 
 __all__ = ["HAAParams", "build_haa", "dimple_unload_per_g"]
-
-G_STANDARD = 9.80665
-"""Standard gravity, m/s^2 (the G of shock amplitudes)."""
 
 
 @dataclass(frozen=True)
@@ -265,7 +263,7 @@ def dimple_unload_per_g(p: HAAParams = HAAParams()) -> float:
     held = set(c.interfaces["pivot"].tolist()) | {c.index("slider.uz"), c.index("slider.rx"),
                                                   c.index("slider.ry"), dimple}
     free = np.array(sorted(set(range(c.n)) - held))
-    load = -(c.M @ c.influence(2)) * G_STANDARD
+    load = -(c.M @ c.influence(2)) * STANDARD_GRAVITY_M_S2
     K = c.K.tocsc()
     u = np.zeros(c.n)
     u[free] = spla.spsolve(K[free][:, free], load[free])
