@@ -290,10 +290,11 @@ def _expand(lo, hi):
 
 
 def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, crosspts, m,
-           scale):
+           scale, per_slab=False):
     """Lines and pieces of the faces of all slabs s in [a_i, b_i] (coordinates (s, t)),
     vectorised over the slabs; lines are ordered by slab, then t, and pieces by line,
-    then s.
+    then s. ``per_slab``: slab i has the one CV [clo_i, chi_i] of its own (a face list,
+    :func:`build_face_list_quadrature`) instead of all CVs (the tensor grid).
 
     Returns (t_sample (nl,), line slab (nl,), pair arrays (la, lb, frac, j, slab),
     pieces (line, sa, sb), (nbr, kx)).
@@ -304,10 +305,17 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
     T0, T1 = clo[0], chi[-1]
     smin, smax = np.minimum(s1, s2), np.maximum(s1, s2)
     # --- t-breaks per slab, as (slab, t) pairs ---
-    common = np.unique(np.concatenate([clo, chi[-1:], t_extra]))     # in every slab
-    common = common[(common >= T0) & (common <= T1)]
-    nC = common.size
     bs, bt = [np.zeros(0, np.intp)], [np.zeros(0)]
+    if per_slab:            # each slab's own CV bounds and the t_extra inside it
+        T0, T1 = clo, chi
+        common = np.zeros(0)
+        xi, xk = np.nonzero((t_extra[None] >= clo[:, None]) & (t_extra[None] <= chi[:, None]))
+        bs += [np.arange(ns), np.arange(ns), xi]
+        bt += [clo, chi, t_extra[xk]]
+    else:
+        common = np.unique(np.concatenate([clo, chi[-1:], t_extra]))     # in every slab
+        common = common[(common >= T0) & (common <= T1)]
+    nC = common.size
     ds = s2 - s1
     vert = ds != 0
     for S0 in (A, B):       # edges crossing the slab ends
@@ -322,7 +330,7 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
         bs.append(i)
         bt.append(T[e])
     bs, bt = np.concatenate(bs), np.concatenate(bt)
-    inr = (bt >= T0) & (bt <= T1)
+    inr = (bt >= T0[bs]) & (bt <= T1[bs]) if per_slab else (bt >= T0) & (bt <= T1)
     bs, bt = bs[inr], bt[inr]
     p = np.searchsorted(common, bt)                 # slab-specific breaks: drop the common
     inc = np.zeros(bt.size, bool)
@@ -357,8 +365,11 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
     tsm[:, 0] += nud[:, 0]
     tsm[:, -1] -= nud[:, 0]
     tmid = 0.5 * (ta + te)
-    j = np.searchsorted(chi, tmid)                                    # CV of each interval
-    j = np.minimum(j, chi.size - 1)
+    if per_slab:
+        j = sl                                                        # the slab's own CV
+    else:
+        j = np.searchsorted(chi, tmid)                                # CV of each interval
+        j = np.minimum(j, chi.size - 1)
     lid = np.arange(K * (m + 1)).reshape(K, m + 1)
     la, lb = lid[:, :-1].ravel(), lid[:, 1:].ravel()
     frac = np.repeat((te - ta) / m / (chi[j] - clo[j]), m)
@@ -431,13 +442,16 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
 
 
 def build_face_quadrature(geometry, seg_lo, seg_hi, cv_lo, cv_hi, *, along_x: bool,
-                          m: int = 2, uniform_along: int = 0) -> FaceQuadrature:
+                          m: int = 2, uniform_along: int = 0, per_face: bool = False) -> FaceQuadrature:
     """Pieces and line pairs of the faces along x (``along_x``) or along y.
 
     seg_lo, seg_hi : (ns,) node-to-node segments along s (m); cv_lo, cv_hi : (nc,) CV
     extents across (m). Faces are laid out (nc, ns) for x faces, (ns, nc) for y faces, as
     in :mod:`.reynolds`. ``m`` sub-intervals per across interval; ``uniform_along`` > 0
     adds that many equal pieces per segment (geometries without rail information).
+    ``per_face``: a face list instead of a tensor grid: face k is the segment
+    [seg_lo[k], seg_hi[k]] across its own extent [cv_lo[k], cv_hi[k]] (all (nf,)), laid
+    out (nf,) (the local mesh, :mod:`.local_assembly`).
     """
     L, W = float(geometry.length_m), float(geometry.width_m)
     scale = max(L, W)
@@ -459,8 +473,12 @@ def build_face_quadrature(geometry, seg_lo, seg_hi, cv_lo, cv_hi, *, along_x: bo
     cv_lo, cv_hi = np.asarray(cv_lo, float), np.asarray(cv_hi, float)
     ns, nc = seg_lo.size, cv_lo.size
     T, _, (la, lb, frac, j, i), (line, sa, sb), (nbr, kx) = _slabs(
-        seg_lo, seg_hi, cv_lo, cv_hi, seg_st, t_extra, s_extra, uniform_along, cp, m, scale)
-    face = j * ns + i if along_x else i * nc + j
+        seg_lo, seg_hi, cv_lo, cv_hi, seg_st, t_extra, s_extra, uniform_along, cp, m, scale,
+        per_slab=per_face)
+    if per_face:
+        face = i
+    else:
+        face = j * ns + i if along_x else i * nc + j
     ln = sb - sa
     d = np.minimum(np.maximum(1e-6 * ln, NUDGE_M), 0.25 * ln)
     tp = T[line]            # lines sit at their sample positions (a hair inside at the ends)
@@ -482,7 +500,7 @@ def build_face_quadrature(geometry, seg_lo, seg_hi, cv_lo, cv_hi, *, along_x: bo
         xa, ya, xb, yb = sa, tp, sb, tp
     else:
         xa, ya, xb, yb = tp, sa, tp, sb
-    shape = (nc, ns) if along_x else (ns, nc)
+    shape = (ns,) if per_face else ((nc, ns) if along_x else (ns, nc))
     return FaceQuadrature(xa, ya, xb, yb, ra, rb, ln, line, la, lb, frac, face,
                           int(T.size), shape, nbr, kx)
 
