@@ -315,6 +315,9 @@ def residual_theta_derivative(setup: ReynoldsSetup, coeffs: FaceCoefficients, P)
     """
     if coeffs.dtheta is None or coeffs.strips is not None:
         return None
+    local = getattr(setup, "local", None)
+    if local is not None:   # the local mesh (:mod:`.local_assembly`)
+        return local.theta_derivative(coeffs, P)
     pat = setup.pattern
     dF, dG, dkd = coeffs.dtheta
     Pa, Pb = P[pat.a], P[pat.b]
@@ -383,7 +386,12 @@ def residual_and_jacobian(setup: ReynoldsSetup, coeffs: FaceCoefficients, P,
     """Residual R(P) (n,) of the discrete equation and, if asked, its exact Jacobian (CSC).
 
     P : (ny*nx,) pressure ratio, row-major (j, i); boundary rows are ``P - 1``.
+    A setup with a ``local`` discretisation (:class:`.local_assembly.LocalSetup`) answers
+    itself (the same face fluxes on its extended node set).
     """
+    local = getattr(setup, "local", None)
+    if local is not None:
+        return local.residual_and_jacobian(coeffs, P, storage, jacobian)
     pat = setup.pattern
     a_idx, b_idx = pat.a, pat.b
     Pa, Pb = P[a_idx], P[b_idx]

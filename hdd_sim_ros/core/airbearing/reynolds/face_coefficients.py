@@ -106,7 +106,11 @@ def face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
     last = getattr(setup, "_fc_last", None)
     if last is not None and last[0] == key and (last[1].dtheta is not None or not derivatives):
         return last[1]
-    out = _face_coefficients(setup, fh_m, pitch_rad, roll_rad, derivatives=derivatives, t_s=t_key)
+    local = getattr(setup, "local", None)
+    if local is not None:   # the local mesh's faces (:mod:`.local_assembly`)
+        out = local.coefficients(fh_m, pitch_rad, roll_rad, derivatives=derivatives)
+    else:
+        out = _face_coefficients(setup, fh_m, pitch_rad, roll_rad, derivatives=derivatives, t_s=t_key)
     object.__setattr__(setup, "_fc_last", (key, out))
     return out
 

@@ -94,6 +94,8 @@ class AttitudeResult:
     (all grids)
     converged, message : outcome; x_m (nx,), y_m (ny,); pressure_pa, gap_m : (ny, nx)
     wall_time_s : time spent in solve_attitude
+    local_mesh : None, or the :class:`.local_flight.LocalMeshField` of a local-mesh flight
+        (then ``x_m``, ``y_m``, ``pressure_pa``, ``gap_m`` are on its finest level's nodes)
     """
 
     fh_m: float
@@ -116,6 +118,7 @@ class AttitudeResult:
     wall_time_s: float
     pitch_moment_nm: float = 0.0
     roll_moment_nm: float = 0.0
+    local_mesh: object = None
 
 
 def build_setup(geometry, conditions, grid: Grid, h_ref_m: float, velocity=None,

@@ -41,7 +41,10 @@ sensitivities costs about 30 solves on 129..257 grids."""
 
 def min_gap(setup, theta):
     """Smallest gap (m) on the nodes and the control-volume sub-points at attitude
-    ``theta``, and its (x, y) in m."""
+    ``theta``, and its (x, y) in m (a local mesh: its cell centres and sub-points)."""
+    local = getattr(setup, "local", None)
+    if local is not None:
+        return local.min_gap(theta)
     s, g = setup.sampling, setup.sampling.grid
     hn = s.node_gap_m(*theta)
     hc = s.cv_gap_m(*theta)

@@ -1,0 +1,558 @@
+"""The Reynolds system on a local adaptive mesh (:mod:`.local_mesh`), with the face-flux
+physics of :mod:`.equation` unchanged.
+
+Every face of the mesh becomes a face of an *extended* node set -- the cells, one ghost
+node per boundary face (P = 1, the ambient edge), and one *interface node* per coarse-fine
+sub-face -- on which :func:`.equation.residual_and_jacobian` runs as it does on the tensor
+grid (power-law or tvd flux, slip flow factor, exact strip integrals of the gap along
+each node-to-node segment, :func:`.face_integrals.build_face_quadrature` with
+``per_face``). Two sparse maps bring the extended system back to the unknowns (cells and
+ghosts): values ``P_ext = T P`` and rows ``R = S R_ext`` (so ``A = S A_ext T``, formed as
+one precomputed sparse product on the Jacobian's entries).
+
+Interface nodes (``interface=``):
+
+* ``"flux"`` (default, conservative flux matching): the sub-face between coarse cell C
+  and fine cell f runs from C's centre to f's; its C end takes the value of C's linear
+  reconstruction at f's tangential position, the tangential slope taken from f and its
+  sibling on the same coarse face::
+
+      P_v = P_C + (t_f - t_C) (P_f' - P_f)/(t_f' - t_f) = P_C -+ (P_f' - P_f)/2
+
+  and the sub-face flux goes to C's row (S) as well as, with the opposite sign, to f's:
+  mass is conserved across the level boundary exactly, and a linear pressure field is
+  reproduced exactly (the difference P_f - P_v is along the normal). The correction is for
+  the pressure-driven (diffusive) part only: the sub-face is two extended faces, (v, f)
+  carrying D (P_v - P_f) and (C, f) carrying the convection F P_face (upwind / tvd from
+  C's own value). Put in the convection, the correction couples f to its sibling
+  anti-diffusively (dJ/dP_f = -F/2 at cell Peclet numbers of ~100) and Newton diverged on
+  the femto's trailing pad. The uniform field stays exact (P_C = P_f).
+* ``"interpolation"`` (the reference's treatment, 7.2.3, for comparison): each side sees
+  the other through interpolated values and keeps its own flux: the fine cell's sub-face
+  flux uses C's value interpolated along the face from C's own tangential neighbours
+  (coarse data only), and C's flux through the whole coarse face uses the mean of the two
+  fine cells. The two fluxes differ: not conservative.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from hdd_sim_ros.core.airbearing.reynolds.equation import residual_and_jacobian, residual_theta_derivative
+from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import TOUCHING, FaceCoefficients
+from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
+from hdd_sim_ros.core.airbearing.reynolds.flow_factor import flow_factor
+from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (KIND_BOUNDARY, KIND_SAME, KIND_SUB, LocalMesh,
+                                                            _Locator, mesh_faces)
+
+SQRT_PI = math.sqrt(math.pi)
+INTERFACES = ("flux", "interpolation")
+"""Interface-node treatments between levels (module docstring)."""
+WIDE_Y_RATIO = 0.1
+"""As :data:`.equation.WIDE_Y_RATIO`: y faces get the second-order convection only if max|V| >
+this times max|U|."""
+
+
+@dataclass(frozen=True)
+class ExtendedFaces:
+    """Faces on the extended node set (m; a on the low side, b on the high side).
+
+    n_ext : extended nodes; a, b : (nf,) face ends; axis : (nf,) 0 x, 1 y
+    s_a, s_b : (nf,) positions of a and b along the normal; t0, t1 : extent across
+    aa, bb : (nf,) far nodes beyond a and b (a, b themselves where there is none)
+    s_aa, s_bb : their positions along the normal
+    part : (nf,) PART_BOTH (the whole face flux), PART_DIFFUSION (D (P_a - P_b) only) or
+        PART_CONVECTION (F P_face only): the two halves of a flux-matched sub-face
+    T : (n_ext, n_u) values from the unknowns; owner : (n_ext,) unknown whose row takes
+        each extended row (-1: dropped); boundary : (n_ext,) ghost nodes (P = 1)
+    """
+
+    n_ext: int
+    a: np.ndarray
+    b: np.ndarray
+    axis: np.ndarray
+    s_a: np.ndarray
+    s_b: np.ndarray
+    t0: np.ndarray
+    t1: np.ndarray
+    aa: np.ndarray
+    bb: np.ndarray
+    s_aa: np.ndarray
+    s_bb: np.ndarray
+    T: sp.csr_matrix
+    owner: np.ndarray
+    boundary: np.ndarray
+    part: np.ndarray
+
+
+PART_BOTH, PART_DIFFUSION, PART_CONVECTION = 0, 1, 2
+"""``ExtendedFaces.part``."""
+NO_CONDUCTANCE = 1e-250
+"""Conductance G of a convection-only face (the power-law weight then vanishes: upwind)."""
+
+
+def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
+    """The extended node set and its faces (module docstring)."""
+    if interface not in INTERFACES:
+        raise ValueError(f"interface: {interface!r} unknown; valid: {', '.join(INTERFACES)}")
+    mf = mesh_faces(mesh)
+    loc = _Locator(mesh)
+    nc = mesh.n
+    xc, yc = mesh.centres_m()
+    cen = np.stack([xc, yc])
+    x0, x1, y0, y1 = mesh.bounds_m()
+    low = np.stack([x0, y0])
+    lev = mesh.level
+    # --- boundary ghosts ---
+    bnd = np.flatnonzero(mf.kind == KIND_BOUNDARY)
+    ng = bnd.size
+    ghost = nc + np.arange(ng)
+    gcell = np.where(mf.lo[bnd] >= 0, mf.lo[bnd], mf.hi[bnd])
+    ghost_pos = mf.s_m[bnd]
+    rows_T = [np.arange(nc + ng)]
+    cols_T = [np.arange(nc + ng)]
+    vals_T = [np.ones(nc + ng)]
+    owner = [np.arange(nc + ng)]
+    A, B, AX, SA, SB, T0, T1, PT = [], [], [], [], [], [], [], []
+
+    def add(a, b, axis, sa, sb, t0, t1, part=PART_BOTH):
+        for lst, v in zip((A, B, AX, SA, SB, T0, T1), (a, b, axis, sa, sb, t0, t1)):
+            lst.append(np.asarray(v))
+        PT.append(np.full(np.asarray(a).size, part))
+
+    # same-level faces
+    k = np.flatnonzero(mf.kind == KIND_SAME)
+    ax = mf.axis[k]
+    add(mf.lo[k], mf.hi[k], ax, cen[ax, mf.lo[k]], cen[ax, mf.hi[k]], mf.t0_m[k], mf.t1_m[k])
+    # boundary faces
+    ax = mf.axis[bnd]
+    lo_is_ghost = mf.lo[bnd] < 0
+    cpos = cen[ax, gcell]
+    add(np.where(lo_is_ghost, ghost, gcell), np.where(lo_is_ghost, gcell, ghost), ax,
+        np.where(lo_is_ghost, ghost_pos, cpos), np.where(lo_is_ghost, cpos, ghost_pos),
+        mf.t0_m[bnd], mf.t1_m[bnd])
+    # coarse-fine sub-faces
+    k = np.flatnonzero(mf.kind == KIND_SUB)
+    ax = mf.axis[k]
+    lo, hi = mf.lo[k], mf.hi[k]
+    fine_lo = lev[lo] > lev[hi]
+    f = np.where(fine_lo, lo, hi)
+    C = np.where(fine_lo, hi, lo)
+    sib = mf.sibling[k]
+    tf, ts, tC = cen[1 - ax, f], cen[1 - ax, sib], cen[1 - ax, C]
+    n_next = nc + ng
+    v = n_next + np.arange(k.size)
+    n_next += k.size
+    if interface == "flux":
+        # P_v = P_C + (t_f - t_C) (P_sib - P_f)/(t_sib - t_f); its row goes to C
+        w = (tf - tC) / (ts - tf)
+        rows_T += [v, v, v]
+        cols_T += [C, sib, f]
+        vals_T += [np.ones(k.size), w, -w]
+        owner.append(C)
+    else:
+        # fine side: C's value interpolated along the face from C's tangential neighbours
+        r, c, wv = _coarse_tangential(mesh, loc, C, ax, tf, cen)
+        rows_T.append(v[r])
+        cols_T.append(c)
+        vals_T.append(wv)
+        owner.append(np.full(k.size, -1))
+    seg = (ax, cen[ax, np.where(fine_lo, f, C)], cen[ax, np.where(fine_lo, C, f)], mf.t0_m[k], mf.t1_m[k])
+    if interface == "flux":   # diffusion to the corrected value, convection from C's own
+        add(np.where(fine_lo, f, v), np.where(fine_lo, v, f), *seg, part=PART_DIFFUSION)
+        add(np.where(fine_lo, f, C), np.where(fine_lo, C, f), *seg, part=PART_CONVECTION)
+    else:
+        add(np.where(fine_lo, f, v), np.where(fine_lo, v, f), *seg)
+    if interface == "interpolation":
+        # coarse side: one face over the whole coarse face to the mean of the two fine cells
+        first = tf < ts
+        kk = np.flatnonzero(first)
+        wn = n_next + np.arange(kk.size)
+        n_next += kk.size
+        rows_T += [wn, wn]
+        cols_T += [f[kk], sib[kk]]
+        vals_T += [np.full(kk.size, 0.5), np.full(kk.size, 0.5)]
+        owner.append(np.full(kk.size, -1))
+        fl, Ck, axk = fine_lo[kk], C[kk], ax[kk]
+        t_lo = np.minimum(mf.t0_m[k][kk], low[1 - axk, sib[kk]])
+        t_hi = np.maximum(mf.t1_m[k][kk], mf.t1_m[k][kk] + (mf.t1_m[k][kk] - mf.t0_m[k][kk]))
+        add(np.where(fl, wn, Ck), np.where(fl, Ck, wn), axk,
+            cen[axk, np.where(fl, f[kk], Ck)], cen[axk, np.where(fl, Ck, f[kk])], t_lo, t_hi)
+    a, b, axis, s_a, s_b, t0, t1, part = (np.concatenate(x) for x in (A, B, AX, SA, SB, T0, T1, PT))
+    n_ext = n_next
+    T = sp.csr_matrix((np.concatenate(vals_T), (np.concatenate(rows_T), np.concatenate(cols_T))),
+                      shape=(n_ext, nc + ng))
+    own = np.concatenate(owner)
+    boundary = np.zeros(n_ext, bool)
+    boundary[nc:nc + ng] = True
+    # the cell of each extended node (its own for cells, the owner cell for interface nodes)
+    cell_of = np.full(n_ext, -1)
+    cell_of[:nc] = np.arange(nc)
+    cell_of[nc + ng:nc + ng + k.size] = C
+    aa, s_aa = _far(mesh, loc, a, axis, t0, t1, s_a, cell_of, cen, low, -1, mf, ghost, gcell)
+    bb, s_bb = _far(mesh, loc, b, axis, t0, t1, s_b, cell_of, cen, low, +1, mf, ghost, gcell)
+    return ExtendedFaces(n_ext, a, b, axis, s_a, s_b, t0, t1, aa, bb, s_aa, s_bb, T, own, boundary, part)
+
+
+def _coarse_tangential(mesh, loc, C, ax, tf, cen):
+    """Weights of C's value at tangential position tf from C and its two tangential
+    neighbours (central difference; one-sided at the edge): (row, col, weight) triples."""
+    u = loc.unit()[C]
+    ux, uy = mesh.i[C] * u, mesh.j[C] * u
+    rows, cols, vals = [np.arange(C.size)], [C], [np.ones(C.size)]
+    nbs = []
+    for d in (-1, +1):
+        px = np.where(ax == 0, ux, np.where(d < 0, ux - 1, ux + u))
+        py = np.where(ax == 0, np.where(d < 0, uy - 1, uy + u), uy)
+        nbs.append(loc.find(px, py))
+    m, p = nbs
+    has_m, has_p = m >= 0, p >= 0
+    tC = cen[1 - ax, C]
+    tm = np.where(has_m, cen[1 - ax, np.where(has_m, m, 0)], tC)
+    tp = np.where(has_p, cen[1 - ax, np.where(has_p, p, 0)], tC)
+    lo = np.where(has_m, m, C)
+    hi = np.where(has_p, p, C)
+    span = tp - tm
+    ok = span > 0
+    g = np.where(ok, (tf - tC) / np.where(ok, span, 1.0), 0.0)
+    rows += [np.arange(C.size), np.arange(C.size)]
+    cols += [hi, lo]
+    vals += [g, -g]
+    return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+
+
+def _far(mesh, loc, node, axis, t0, t1, s_node, cell_of, cen, low, direction, mf, ghost, gcell):
+    """Far node beyond ``node`` (away from the face, ``direction`` -1 low side, +1 high
+    side) on the face's line, and its position along the normal; the node itself (and its
+    position) where there is none (ghosts)."""
+    c = cell_of[node]
+    far = node.copy()
+    pos = s_node.copy()
+    ok = c >= 0
+    cc = np.where(ok, c, 0)
+    u = loc.unit()[cc]
+    unit_m = np.array([mesh.length_m / (mesh.nx0 << loc.top), mesh.width_m / (mesh.ny0 << loc.top)])
+    # the unit just beyond the cell's face on that side, at the low end of the face's extent
+    un = np.where(axis == 0, mesh.i[cc], mesh.j[cc]) * u
+    un = un - 1 if direction < 0 else un + u
+    ut = np.floor((t0 + 0.25 * (t1 - t0)) / unit_m[1 - axis]).astype(np.int64)
+    ux, uy = np.where(axis == 0, un, ut), np.where(axis == 0, ut, un)
+    nb = loc.find(ux, uy)
+    inside = ok & (nb >= 0)
+    far[inside] = nb[inside]
+    pos[inside] = cen[axis[inside], nb[inside]]
+    # beyond the slider edge: the cell's ghost on that side
+    edge = ok & (nb < 0)
+    if edge.any():
+        bnd = np.flatnonzero(mf.kind == KIND_BOUNDARY)
+        gside = 2 * mf.axis[bnd] + (mf.lo[bnd] >= 0).astype(np.int64)
+        lookup = np.full((4, mesh.n), -1, np.int64)      # ghost of (side, cell)
+        lookup[gside, gcell] = np.arange(bnd.size)
+        e = np.flatnonzero(edge)
+        side = 2 * axis[e] + (0 if direction < 0 else 1)
+        g = lookup[side, c[e]]
+        hit = g >= 0
+        far[e[hit]] = ghost[g[hit]]
+        pos[e[hit]] = mf.s_m[bnd][g[hit]]
+    return far, pos
+
+
+class _ExtPattern:
+    """Index pattern of the extended system, duck-typed for :func:`.equation.residual_and_jacobian`
+    (``a, b, aa, bb, n, boundary, wide, csc``), and the map of its Jacobian entries onto the
+    unknowns' (``A = S A_ext T``, one precomputed sparse product)."""
+
+    def __init__(self, ef: ExtendedFaces, n_u: int, wide: bool, wide_y: bool):
+        self.n, self.a, self.b = ef.n_ext, ef.a, ef.b
+        self.wide, self.wide_y = bool(wide), bool(wide and wide_y)
+        ydir = ef.axis == 1
+        if self.wide and not self.wide_y:
+            self.aa, self.bb = np.where(ydir, ef.a, ef.aa), np.where(ydir, ef.b, ef.bb)
+        else:
+            self.aa, self.bb = ef.aa, ef.bb
+        self.boundary = ef.boundary
+        a, b = ef.a, ef.b
+        rows, cols = [a, a, b, b], [a, b, a, b]
+        if self.wide:
+            rows += [a, a, b, b]
+            cols += [self.aa, self.bb, self.aa, self.bb]
+        k = np.arange(self.n)
+        nfe = len(rows) * a.size
+        rows = np.concatenate(rows + [k])
+        cols = np.concatenate(cols + [k])
+        keep = ~self.boundary[rows] | (np.arange(rows.size) >= nfe)
+        self.keep = keep
+        rows, cols = rows[keep], cols[keep]
+        # entries of S A_ext T: row owner[r], columns of T's row c
+        own = ef.owner[rows]
+        e = np.flatnonzero(own >= 0)
+        Tc = ef.T.tocsr()
+        cnt = np.diff(Tc.indptr)[cols[e]]
+        src = np.repeat(e, cnt)
+        start = Tc.indptr[cols[e]]
+        idx = np.repeat(start - np.cumsum(cnt) + cnt, cnt) + np.arange(cnt.sum())
+        out_r, out_c, wgt = own[src], Tc.indices[idx], Tc.data[idx]
+        key = out_c.astype(np.int64) * n_u + out_r
+        ukey, inv = np.unique(key, return_inverse=True)
+        self.n_u = n_u
+        self.src, self.wgt, self.inverse = src, wgt, inv
+        self.nnz = ukey.size
+        self.indices = (ukey % n_u).astype(np.int32)
+        self.indptr = np.searchsorted(ukey // n_u, np.arange(n_u + 1)).astype(np.int32)
+        self.owner = ef.owner
+
+    def csc(self, data_full):
+        """The extended Jacobian's raw entries (in the order of the index pattern): what
+        :func:`.equation.residual_and_jacobian` returns here; :meth:`reduced` makes the
+        unknowns' matrix of them."""
+        return data_full
+
+    def reduced(self, data_full):
+        d = data_full[self.keep][self.src] * self.wgt
+        data = np.bincount(self.inverse, weights=d, minlength=self.nnz)
+        return sp.csc_matrix((data, self.indices, self.indptr), shape=(self.n_u, self.n_u))
+
+    def rows(self, R_ext):
+        """S R_ext: the extended rows summed into their owners' (dropped where -1)."""
+        ok = self.owner >= 0
+        return np.bincount(self.owner[ok], R_ext[ok], self.n_u)
+
+
+@dataclass(frozen=True)
+class _ExtSetup:
+    """The extended problem as :func:`.equation.residual_and_jacobian` sees it."""
+
+    pattern: _ExtPattern
+    compressible: bool
+    scheme: str
+    slip: str
+    _lengths: tuple
+
+
+@dataclass(frozen=True)
+class _Extent:
+    """``setup.sampling.grid`` as the steady solver reads it (slider size, not 1-D)."""
+
+    length_m: float
+    width_m: float
+    one_d: bool = False
+
+
+@dataclass(frozen=True)
+class _Sampling:
+    grid: _Extent
+
+
+@dataclass(frozen=True)
+class _UnknownPattern:
+    """What the Newton solvers read of ``setup.pattern``: the unknown count and the ghost rows."""
+
+    n: int
+    boundary: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class LocalSetup:
+    """Everything of a Reynolds problem on a local mesh that does not change with the attitude.
+
+    Duck-types :class:`.equation.ReynoldsSetup` for the steady solvers: ``pattern`` (the
+    unknowns: cells, then ghosts), ``sampling.grid`` (the slider size) and ``local`` (this
+    object), which :func:`.equation.residual_and_jacobian`,
+    :func:`.equation.residual_theta_derivative`, :func:`.face_coefficients.face_coefficients`
+    and :func:`..steady.coupled_newton.min_gap` hand the work to.
+
+    mesh : the :class:`.local_mesh.LocalMesh`; faces : its :class:`ExtendedFaces`
+    u_face_m_s : (nf,) disk velocity normal to each face at its centre (m/s)
+    geometry, air and slip as :class:`.equation.ReynoldsSetup`
+    """
+
+    mesh: LocalMesh
+    faces: ExtendedFaces
+    geometry: object
+    u_face_m_s: np.ndarray
+    ambient_pa: float
+    mean_free_path_m: float
+    viscosity_pa_s: float
+    slip: str = "fukui_kaneko"
+    h_ref_m: float = 10e-9
+    compressible: bool = True
+    scheme: str = "power_law"
+    interface: str = "flux"
+    sub_across: int = 2
+    sub_cell: int = 2
+    pattern: _UnknownPattern = field(default=None, repr=False)
+    sampling: _Sampling = field(default=None, repr=False)
+    ext: _ExtSetup = field(default=None, repr=False)
+    quadratures: tuple = field(default=None, repr=False)
+    cell_samples: tuple = field(default=None, repr=False)
+
+    @classmethod
+    def build(cls, geometry, mesh: LocalMesh, velocity, *, ambient_pa, mean_free_path_m,
+              viscosity_pa_s, slip="fukui_kaneko", h_ref_m=10e-9, compressible=True,
+              scheme="power_law", interface="flux", sub_across=2, sub_cell=2) -> "LocalSetup":
+        """The setup of ``geometry`` on ``mesh``; ``velocity(x_m, y_m) -> (U, V)`` (m/s)."""
+        flow_factor(slip)
+        ef = extended_faces(mesh, interface)
+        xm = np.where(ef.axis == 0, 0.5 * (ef.s_a + ef.s_b), 0.5 * (ef.t0 + ef.t1))
+        ym = np.where(ef.axis == 0, 0.5 * (ef.t0 + ef.t1), 0.5 * (ef.s_a + ef.s_b))
+        U, V = velocity(xm, ym)
+        uf = np.where(ef.axis == 0, np.broadcast_to(U, xm.shape), np.broadcast_to(V, xm.shape)).astype(float)
+        return cls(mesh, ef, geometry, uf, float(ambient_pa), float(mean_free_path_m), float(viscosity_pa_s),
+                   slip, float(h_ref_m), bool(compressible), scheme, interface, int(sub_across), int(sub_cell))
+
+    def __post_init__(self):
+        if not self.h_ref_m > 0:
+            raise ValueError(f"h_ref_m: must be > 0, got {self.h_ref_m!r}")
+        ef, mesh = self.faces, self.mesh
+        n_u = ef.T.shape[1]
+        tvd = self.scheme == "tvd"
+        xdir = ef.axis == 0
+        umax = np.abs(self.u_face_m_s[xdir]).max(initial=0.0)
+        vmax = np.abs(self.u_face_m_s[~xdir]).max(initial=0.0)
+        pat = _ExtPattern(ef, n_u, tvd, bool(vmax > WIDE_Y_RATIO * umax))
+        L = mesh.length_m
+        la = np.where(pat.aa == ef.a, 0.0, (ef.s_a - ef.s_aa) / L)
+        lb = np.where(pat.bb == ef.b, 0.0, (ef.s_bb - ef.s_b) / L)
+        lengths = ((ef.s_b - ef.s_a) / L, la, lb)
+        set_ = object.__setattr__
+        set_(self, "ext", _ExtSetup(pat, self.compressible, self.scheme, self.slip, lengths))
+        set_(self, "pattern", _UnknownPattern(n_u, ef.boundary[:n_u].copy()))
+        set_(self, "sampling", _Sampling(_Extent(mesh.length_m, mesh.width_m)))
+        exact = hasattr(self.geometry, "rails") or hasattr(self.geometry, "edges_x_m")
+        q = []
+        for axis in (0, 1):
+            k = np.flatnonzero(ef.axis == axis)
+            q.append((k, build_face_quadrature(self.geometry, ef.s_a[k], ef.s_b[k], ef.t0[k], ef.t1[k],
+                                               along_x=axis == 0, m=self.sub_across,
+                                               uniform_along=0 if exact else 8, per_face=True)))
+        set_(self, "quadratures", tuple(q))
+        set_(self, "cell_samples", _cell_samples(self.geometry, mesh, self.sub_cell))
+
+    @property
+    def local(self):
+        return self
+
+    @property
+    def disk_pattern(self):
+        """A smooth disk (bit-patterned media are not on the local mesh)."""
+        return None
+
+    @property
+    def lambda_scale(self) -> float:
+        """6 mu L / (p_a h_ref^2) (s/m)."""
+        return 6.0 * self.viscosity_pa_s * self.mesh.length_m / (self.ambient_pa * self.h_ref_m**2)
+
+    # --- the pieces the equation-level functions hand over ---
+    def coefficients(self, fh_m, pitch_rad, roll_rad, derivatives=False) -> FaceCoefficients:
+        """Face coefficients F, G, kd (and d/d theta) of every extended face, as
+        :func:`.face_coefficients.face_coefficients` forms them on the tensor grid."""
+        ef, L = self.faces, self.mesh.length_m
+        nf = ef.a.size
+        g3, hc = np.empty(nf), np.empty(nf)
+        dg3, dhc = (np.empty((3, nf)), np.empty((3, nf))) if derivatives else (None, None)
+        for k, q in self.quadratures:
+            if not k.size:
+                continue
+            out = q.integrals(fh_m, pitch_rad, roll_rad, L, self.mesh.width_m, self.h_ref_m, derivatives)
+            g3[k], hc[k] = out[0], out[1]
+            if derivatives:
+                dg3[:, k], dhc[:, k] = out[2], out[3]
+        across = (ef.t1 - ef.t0) / L
+        dS = (ef.s_b - ef.s_a) / L
+        lam = self.lambda_scale * self.u_face_m_s * across
+        kq = 0.5 * SQRT_PI * self.h_ref_m / self.mean_free_path_m
+        conv = ef.part != PART_DIFFUSION
+        diff = ef.part != PART_CONVECTION
+        F, G = np.where(conv, lam * hc, 0.0), np.where(diff, g3 * across, NO_CONDUCTANCE)
+        kd = kq * np.cbrt(g3 * dS)
+        dtheta = None
+        if derivatives:
+            dtheta = (np.where(conv, lam[None] * dhc, 0.0), np.where(diff, dg3 * across[None], 0.0),
+                      (kd / 3.0)[None] * dg3 / g3[None])
+        return FaceCoefficients(F, G, kd, np.zeros(0), None, dtheta)
+
+    def residual_and_jacobian(self, coeffs, P, storage=None, jacobian=True):
+        """R(P) (n_u,) and its Jacobian (CSC) on the unknowns (steady only)."""
+        if storage is not None:
+            raise ValueError("local mesh: steady problems only (no storage term)")
+        pat = self.ext.pattern
+        R_ext, data = residual_and_jacobian(self.ext, coeffs, self.faces.T @ P, jacobian=jacobian)
+        R = pat.rows(R_ext)
+        return R, (pat.reduced(data) if jacobian else None)
+
+    def theta_derivative(self, coeffs, P):
+        """dR/d(fh, pitch, roll) (n_u, 3) at fixed P."""
+        d = residual_theta_derivative(self.ext, coeffs, self.faces.T @ P)
+        if d is None:
+            return None
+        pat = self.ext.pattern
+        return np.stack([pat.rows(d[:, k]) for k in range(3)], axis=1)
+
+    def cell_gap_m(self, fh_m, pitch_rad, roll_rad):
+        """(nc,) gap at the cell centres (m)."""
+        xc, yc, rc, *_ = self.cell_samples
+        return _plane(self.mesh, xc, yc, fh_m, pitch_rad, roll_rad) + rc
+
+    def sub_gap_m(self, fh_m, pitch_rad, roll_rad):
+        """(nc, k^2) gap at the cells' sub-points (m)."""
+        _xc, _yc, _rc, xs, ys, rs = self.cell_samples
+        return _plane(self.mesh, xs, ys, fh_m, pitch_rad, roll_rad) + rs
+
+    def min_gap(self, theta):
+        """Smallest gap over the cell centres and sub-points, and its (x, y) (m)."""
+        xc, yc, _rc, xs, ys, _rs = self.cell_samples
+        hc, hs = self.cell_gap_m(*theta), self.sub_gap_m(*theta)
+        kc, ks = int(np.argmin(hc)), int(np.argmin(hs))
+        if hc[kc] <= hs.flat[ks]:
+            return float(hc[kc]), (float(xc[kc]), float(yc[kc]))
+        return float(hs.flat[ks]), (float(xs.flat[ks]), float(ys.flat[ks]))
+
+    def cell_gradient(self, P):
+        """Green-Gauss gradient (dP/dx, dP/dy) per cell, each (nc,) (per m), from the face
+        values (mean of the two ends; exact for a linear field)."""
+        ef, mesh = self.faces, self.mesh
+        Pe = ef.T @ P
+        pf = 0.5 * (Pe[ef.a] + Pe[ef.b])
+        length = ef.t1 - ef.t0
+        cell_of = np.full(ef.n_ext, -1)
+        cell_of[:mesh.n] = np.arange(mesh.n)
+        vo = ef.owner.copy()
+        vo[vo >= mesh.n] = -1
+        cell_of[mesh.n:] = vo[mesh.n:]
+        out = np.zeros((2, mesh.n))
+        for node, sign in ((ef.a, 1.0), (ef.b, -1.0)):   # the face is on a's high side
+            c = cell_of[node]
+            ok = (c >= 0) & (ef.part != PART_CONVECTION)    # each sub-face once
+            for axis in (0, 1):
+                m = ok & (ef.axis == axis)
+                np.add.at(out[axis], c[m], sign * pf[m] * length[m])
+        area = mesh.area_m2()
+        return out[0] / area, out[1] / area
+
+
+def _plane(mesh, x, y, fh_m, pitch_rad, roll_rad):
+    return fh_m + pitch_rad * (mesh.length_m - x) - roll_rad * (y - 0.5 * mesh.width_m)
+
+
+def _cell_samples(geometry, mesh: LocalMesh, k: int):
+    """Recess at the cell centres and at k x k sub-points per cell (sampled once)."""
+    xc, yc = mesh.centres_m()
+    x0, x1, y0, y1 = mesh.bounds_m()
+    t = (np.arange(k) + 0.5) / k
+    xs = (x0[:, None, None] + (x1 - x0)[:, None, None] * t[None, None, :]) + 0 * t[None, :, None]
+    ys = (y0[:, None, None] + (y1 - y0)[:, None, None] * t[None, :, None]) + 0 * t[None, None, :]
+    xs, ys = xs.reshape(mesh.n, k * k), ys.reshape(mesh.n, k * k)
+
+    def rec(x, y):
+        r = np.asarray(geometry.recess_m(x.ravel(), y.ravel()), float).reshape(x.shape)
+        if not np.all(np.isfinite(r)):
+            raise ValueError("geometry.recess_m: returned non-finite values")
+        return r
+
+    return xc, yc, rec(xc, yc), xs, ys, rec(xs, ys)
+
+
+__all__ = ["LocalSetup", "ExtendedFaces", "extended_faces", "INTERFACES", "TOUCHING"]

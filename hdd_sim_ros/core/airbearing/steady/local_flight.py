@@ -1,0 +1,249 @@
+"""Steady flight on the local adaptive mesh (reference 7.2.4, Fig. 7.3).
+
+1. Fly on the uniform base mesh (the attitude Newton of :func:`.attitude.fly_attitude_newton`,
+   cold start).
+2. ``levels`` times: the criterion of reference eq. 7.12 (``pressure``: the cell pressure
+   gradient, ambient at the edge; ``geometry``: the gradient of ln h, as
+   :func:`.grid.geometry_features`, so a step onto a shallow pad counts as much as a deep
+   cavity wall) flags the cells with eps >= ratio * max eps (eqs. 7.13-7.14); they are
+   halved (2:1 balanced, :mod:`.local_mesh`), the pressure is carried over by the cells'
+   linear reconstruction, and the coupled (P, theta) Newton of :func:`.attitude.fly_level`
+   flies the new mesh (intermediate meshes to pressure updates < 1e-4).
+
+The Reynolds system of a mesh is :class:`.local_assembly.LocalSetup` (the tensor grid's
+face fluxes, conservative flux matching between levels); its LU is the same sparse direct
+solve as on the tensor grid (``factor_solve``: measured 5-15 % of a flight, see the bench,
+so no multigrid). Loads integrate the cell pressures (midpoint rule); the shear moment uses
+the cells' Green-Gauss pressure gradient. Not supported here: bit-patterned disks, 1-D
+sliders and the time-dependent film (those keep the tensor grid).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
+from hdd_sim_ros.core.airbearing.reynolds.local_assembly import INTERFACES, LocalSetup
+from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, _Locator, cell_gradients, flag_cells,
+                                                            mesh_faces, refine, uniform_mesh)
+from hdd_sim_ros.core.airbearing.steady.attitude import AttitudeResult, fly_attitude_newton, fly_level
+from hdd_sim_ros.core.airbearing.steady.balance import LevelProblem
+
+CRITERIA = ("pressure", "geometry")
+"""Refinement criteria of reference eq. 7.12."""
+
+
+@dataclass(frozen=True)
+class LocalMeshOptions:
+    """Options of ``solver.grid: local``.
+
+    criterion : "pressure" or "geometry" (eq. 7.12); ratio : r of Tol1 = r max eps, in (0, 1)
+    (eq. 7.13); levels : refinement rounds (>= 1); interface : "flux" (conservative) or
+    "interpolation" (the reference's, for comparison), :mod:`.local_assembly`
+    """
+
+    criterion: str = "pressure"
+    ratio: float = 0.2
+    levels: int = 3
+    interface: str = "flux"
+
+    def __post_init__(self):
+        if self.criterion not in CRITERIA:
+            raise ValueError(f"solver.criterion: {self.criterion!r} unknown; valid: {', '.join(CRITERIA)}")
+        if not (isinstance(self.ratio, (int, float)) and 0.0 < float(self.ratio) < 1.0):
+            raise ValueError(f"solver.ratio: must be in (0, 1), got {self.ratio!r}")
+        if isinstance(self.levels, bool) or not isinstance(self.levels, (int, np.integer)) or self.levels < 1:
+            raise ValueError(f"solver.levels: must be an integer >= 1, got {self.levels!r}")
+        if self.interface not in INTERFACES:
+            raise ValueError(f"solver.interface: {self.interface!r} unknown; valid: {', '.join(INTERFACES)}")
+
+    def base_cells(self, nx: int, ny: int):
+        """Base mesh cells for the equivalent finest grid of nx x ny nodes: (n - 1) / 2^levels."""
+        f = 2 ** int(self.levels)
+        return max(2, int(round((int(nx) - 1) / f))), max(2, int(round((int(ny) - 1) / f)))
+
+
+@dataclass(frozen=True)
+class LocalMeshField:
+    """The mesh a local flight ended on and its cell pressures (Pa), for plots and reports."""
+
+    mesh: LocalMesh
+    pressure_pa: np.ndarray
+
+    @property
+    def nodes(self) -> int:
+        """Unknowns of the final system: cells and boundary ghosts."""
+        f = mesh_faces(self.mesh)
+        return int(self.mesh.n + np.count_nonzero(f.kind == 2))
+
+
+class LocalForceBalance:
+    """(F, M_pitch, M_roll) of a cell pressure field, as :class:`.balance.ForceBalance` on
+    the tensor grid: film pressure, interface forces on the cells' sub-points, and with
+    ``shear_moment`` the ABS shear force times the slider thickness."""
+
+    def __init__(self, setup: LocalSetup, conditions, geometry, forces, shear_moment, velocity):
+        mesh = setup.mesh
+        if shear_moment is None:
+            shear_moment = bool(getattr(conditions, "shear_moment", False))
+        self.setup, self.forces, self.shear = setup, forces, shear_moment
+        self.thickness = float(getattr(geometry, "thickness_m", 0.0))
+        xc, yc = mesh.centres_m()
+        self.area = mesh.area_m2()
+        xlp = 0.5 * mesh.length_m + conditions.load_offset_x_m
+        ylp = 0.5 * mesh.width_m + conditions.load_offset_y_m
+        n_u = setup.pattern.n
+        wP = np.zeros((3, n_u))
+        wP[:, :mesh.n] = setup.ambient_pa * np.stack([self.area, self.area * (xlp - xc), self.area * (ylp - yc)])
+        self.wP = wP
+        _xc, _yc, _r, xs, ys, _rs = setup.cell_samples
+        self.sub_area = (self.area / xs.shape[1])[:, None]
+        self.sub_arm = (xlp - xs, ylp - ys)
+        U, V = velocity(xc, yc)
+        self.Un, self.Vn = np.broadcast_to(U, xc.shape), np.broadcast_to(V, xc.shape)
+
+    def loads(self, P, theta):
+        """(3,) (F, M_pitch, M_roll) in N, N m, N m."""
+        out = self.wP @ (P - 1.0)
+        if self.forces is not None:
+            pint = np.asarray(self.forces.pressure_pa(self.setup.sub_gap_m(*theta)), float) * self.sub_area
+            out = out + np.array([pint.sum(), (pint * self.sub_arm[0]).sum(), (pint * self.sub_arm[1]).sum()])
+        if self.shear and self.thickness > 0:
+            fx, fy = self.shear_force(P, theta)
+            out = out + np.array([0.0, -self.thickness * fx, -self.thickness * fy])
+        return out
+
+    def shear_force(self, P, theta):
+        """ABS shear force (Fx, Fy) on the slider (N): Couette + Poiseuille per cell."""
+        st = self.setup
+        nc = st.mesh.n
+        h = st.cell_gap_m(*theta)
+        Pc = P[:nc]
+        mu = st.viscosity_pa_s
+        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / Pc
+        gx, gy = st.cell_gradient(P)
+        pa = st.ambient_pa
+        tx = mu * self.Un / (h + slip) - 0.5 * h * pa * gx
+        ty = mu * self.Vn / (h + slip) - 0.5 * h * pa * gy
+        return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
+
+
+def _velocity(conditions, mesh, velocity):
+    if velocity is not None:
+        return velocity
+
+    def disk(x, y):
+        return disk_velocity(x, y, length_m=mesh.length_m, width_m=mesh.width_m, radius_m=conditions.radius_m,
+                             omega_rad_s=conditions.omega_rad_s, skew_rad=conditions.skew_rad)
+    return disk
+
+
+def _carry_over(old: LocalSetup, P, new: LocalMesh, n_u_new: int):
+    """The old cells' linear reconstruction at the new cells' centres; ghosts ambient."""
+    mesh = old.mesh
+    gx, gy = old.cell_gradient(P)
+    xc, yc = new.centres_m()
+    loc = _Locator(mesh)
+    ux = np.floor(xc / (mesh.length_m / (mesh.nx0 << loc.top))).astype(np.int64)
+    uy = np.floor(yc / (mesh.width_m / (mesh.ny0 << loc.top))).astype(np.int64)
+    c = loc.find(ux, uy)
+    ox, oy = mesh.centres_m()
+    out = np.ones(n_u_new)
+    out[:new.n] = P[c] + gx[c] * (xc - ox[c]) + gy[c] * (yc - oy[c])
+    return np.maximum(out, 0.05)
+
+
+def _criterion(setup: LocalSetup, P, theta, criterion):
+    mesh = setup.mesh
+    faces = mesh_faces(mesh)
+    if criterion == "pressure":
+        return cell_gradients(mesh, faces, P[:mesh.n], boundary_value=1.0)
+    return cell_gradients(mesh, faces, np.log(setup.cell_gap_m(*theta)), boundary_value=None)
+
+
+def _on_nodes(setup: LocalSetup, P, theta):
+    """Cell pressures and the gap on the finest level's uniform node grid (for plots):
+    (x_m, y_m, P (ny, nx), gap (ny, nx)); P piecewise constant per cell, 1 on the edge."""
+    mesh = setup.mesh
+    loc = _Locator(mesh)
+    x = np.linspace(0.0, mesh.length_m, loc.nux + 1)
+    y = np.linspace(0.0, mesh.width_m, loc.nuy + 1)
+    ux = np.minimum(np.arange(x.size), loc.nux - 1)
+    uy = np.minimum(np.arange(y.size), loc.nuy - 1)
+    c = loc.find(ux[None, :] + 0 * uy[:, None], uy[:, None] + 0 * ux[None, :])
+    Pn = P[c]
+    Pn[[0, -1], :] = 1.0
+    Pn[:, [0, -1]] = 1.0
+    X, Y = np.meshgrid(x, y)
+    r = np.asarray(setup.geometry.recess_m(X.ravel(), Y.ravel()), float).reshape(X.shape)
+    fh, pitch, roll = theta
+    gap = fh + pitch * (mesh.length_m - X) - roll * (Y - 0.5 * mesh.width_m) + r
+    return x, y, Pn, gap
+
+
+def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = LocalMeshOptions(), grid=(193, 193),
+                         initial=None, forces=None, shear_moment=None, tol: float = 1e-4, *, velocity=None,
+                         max_iter: int = 40, scheme: str = "tvd") -> AttitudeResult:
+    """Steady flying attitude on the local adaptive mesh (module docstring).
+
+    grid : (nx, ny) nodes of the uniform grid the finest level corresponds to: the base
+        mesh has (n - 1) / 2^levels cells (:meth:`LocalMeshOptions.base_cells`)
+    Other arguments as :func:`.attitude.solve_attitude`. The result's ``pressure_pa`` and
+    ``gap_m`` are on the finest level's uniform node grid (cell values), ``local_mesh``
+    holds the mesh and its cell pressures.
+    """
+    t0 = time.perf_counter()
+    if getattr(conditions, "disk_pattern", None) is not None:
+        raise ValueError("solver.grid: local does not model bit-patterned media; use grid: adaptive")
+    theta = np.array([15e-9, 100e-6, 0.0] if initial is None else [float(v) for v in initial])
+    nx0, ny0 = options.base_cells(*grid)
+    mesh = uniform_mesh(geometry.length_m, geometry.width_m, nx0, ny0)
+    vel = _velocity(conditions, mesh, velocity)
+    air = conditions.air
+    h_ref = float(theta[0])
+    P, iters, level, setup, problem = None, 0, None, None, None
+    for k in range(options.levels + 1):
+        if k > 0:
+            flags = flag_cells(_criterion(setup, level.P, level.theta, options.criterion), options.ratio)
+            mesh = refine(mesh, flags)
+        # the cold start on the base mesh with the robust power-law flux (as the graded
+        # family's adapting flight), the refined meshes with ``scheme``
+        new = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
+                               mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
+                               slip=conditions.slip, h_ref_m=h_ref, scheme=scheme if k else "power_law",
+                               interface=options.interface)
+        if k > 0:
+            P = _carry_over(setup, level.P, mesh, new.pattern.n) if level.converged else None
+        setup = new
+        problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
+                                     conditions, tol, max_iter)
+        if P is None:
+            level = fly_attitude_newton(problem, theta, None)
+        else:
+            level = fly_level(problem, theta, P, final=k == options.levels)
+        iters += level.iterations
+        if level.converged:
+            theta = level.theta
+    P = level.P if level.P is not None else np.ones(setup.pattern.n)
+    loads = problem.balance.loads(P, theta) if level.evaluated else np.zeros(3)
+    try:
+        hmin, hxy = setup.min_gap(theta)
+    except ValueError:
+        hmin, hxy = float("nan"), (float("nan"), float("nan"))
+    pa = air.ambient_pa
+    dp = (P[:mesh.n] - 1.0) * pa * mesh.area_m2()
+    x, y, Pn, gap = _on_nodes(setup, P, theta)
+    return AttitudeResult(
+        fh_m=float(theta[0]), pitch_rad=float(theta[1]), roll_rad=float(theta[2]), min_gap_m=hmin,
+        min_gap_xy_m=hxy, load_n=float(loads[0]), positive_force_n=float(np.sum(np.maximum(dp, 0))),
+        negative_force_n=float(np.sum(np.minimum(dp, 0))),
+        stiffness=level.jacobian if level.jacobian is not None else np.full((3, 3), np.nan),
+        grid=(x.size, y.size), iterations=iters, converged=level.converged, message=level.message,
+        x_m=x, y_m=y, pressure_pa=Pn * pa, gap_m=gap, wall_time_s=time.perf_counter() - t0,
+        pitch_moment_nm=float(loads[1]), roll_moment_nm=float(loads[2]),
+        local_mesh=LocalMeshField(mesh, P[:mesh.n] * pa))
+
+
+__all__ = ["LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
