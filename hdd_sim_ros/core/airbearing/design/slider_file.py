@@ -109,13 +109,15 @@ SCHEMA = {
     "solver": {"nx": (False, INT), "ny": (False, INT), "initial_fh_nm": (False, NUM),
                "initial_pitch_urad": (False, NUM), "initial_roll_urad": (False, NUM),
                "equilibrium_tolerance": (False, NUM), "reynolds_tolerance": (False, NUM),
-               "scheme": (False, STR), "grid": (False, STR), "preset": (False, STR)},
+               "scheme": (False, STR), "grid": (False, STR), "preset": (False, STR),
+               "criterion": (False, STR), "ratio": (False, NUM), "levels": (False, INT)},
 }
 SOLVER_KEYS = {"nx": ("nx", 1), "ny": ("ny", 1), "initial_fh_nm": ("initial_fh_m", M_PER_NM),
                "initial_pitch_urad": ("initial_pitch_rad", RAD_PER_URAD),
                "initial_roll_urad": ("initial_roll_rad", RAD_PER_URAD),
                "equilibrium_tolerance": ("equilibrium_tolerance", 1), "reynolds_tolerance": ("reynolds_tolerance", 1),
-               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1)}
+               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1),
+               "criterion": ("criterion", 1), "ratio": ("ratio", 1), "levels": ("levels", 1)}
 """YAML solver key -> (SI key in SliderCase.solver, factor)."""
 SOLVER_PRESETS = {
     # within 0.5 % of the grid-converged FH and load (config/sliders/README.md, accuracy)
@@ -127,8 +129,8 @@ SOLVER_PRESETS = {
 """Named solver settings (``solver.preset``); keys given in the file win over the preset's."""
 DEFAULT_PRESET = "accurate"
 """The preset of a design (or CML import) that names none: accurate by default (issue 12)."""
-SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive"),
-                  "preset": tuple(SOLVER_PRESETS)}
+SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive", "local"),
+                  "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry")}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
 FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamaker_a_j", 1.0),
               "hamaker_b_jm6": ("hamaker_b_jm6", 1.0), "electrostatic": ("electrostatic", None),
@@ -390,6 +392,10 @@ def case_from_dict(raw: dict, source: str = "") -> SliderCase:
         for k, v in raw["solver"].items():
             if k in ("nx", "ny") and v < 3:
                 raise ValueError(f"solver.{k}: need >= 3 grid points, got {v}")
+            if k == "ratio" and not 0 < v < 1:   # grid: local (reference eq. 7.13)
+                raise ValueError(f"solver.ratio: must be in (0, 1), got {v}")
+            if k == "levels" and v < 1:
+                raise ValueError(f"solver.levels: must be >= 1, got {v}")
             if k in SOLVER_CHOICES and v not in SOLVER_CHOICES[k]:
                 raise ValueError(f"solver.{k}: {v!r} unknown; valid: {', '.join(SOLVER_CHOICES[k])}")
             si, factor = SOLVER_KEYS[k]

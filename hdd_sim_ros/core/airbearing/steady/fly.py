@@ -39,7 +39,9 @@ def fly_case(case, **options):
     ``equilibrium_tolerance`` (relative force/moment balance), ``scheme`` (face flux:
     ``power_law``, ``tvd``, ``exponential``) and ``grid`` (``uniform``, or ``adaptive``: nested
     grids graded toward the pad edges found by the pressure criterion of a coarse flight;
-    use n - 1 = 64 k nodes, e.g. 193); ``options`` are passed to
+    use n - 1 = 64 k nodes, e.g. 193; or ``local``: the local adaptive mesh of
+    :mod:`.local_flight` with ``criterion``, ``ratio``, ``levels``, nx x ny then the uniform
+    grid its finest level corresponds to); ``options`` are passed to
     :func:`~.attitude.solve_attitude` and win over the case's values.
     """
     s = solver_settings(case)
@@ -55,6 +57,12 @@ def fly_case(case, **options):
     if s.get("grid") == "adaptive":  # nested grids graded by both criteria (grid.py, issue 12)
         kwargs["grid_options"] = {"adapt": ADAPTIVE_CRITERION}
     kwargs.update(options)
+    if s.get("grid") == "local":     # the local adaptive mesh (local_flight.py, issue 12)
+        from hdd_sim_ros.core.airbearing.steady.local_flight import LocalMeshOptions, solve_attitude_local
+        local = LocalMeshOptions(**{k: s[k] for k in ("criterion", "ratio", "levels") if k in s})
+        kwargs.pop("grid_options", None)
+        kwargs.pop("sequencing", None)
+        return solve_attitude_local(case.geometry, case.conditions, local, **kwargs)
     return solve_attitude(case.geometry, case.conditions, **kwargs)
 
 

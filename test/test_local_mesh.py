@@ -1,0 +1,156 @@
+"""Local adaptive mesh (reference 7.2.3-7.2.4): mesh, interface nodes, options.
+
+Sources of the expected values: the patch test's exact solutions (a linear pressure solves
+the incompressible Reynolds equation with a uniform gap and no sliding; a uniform P solves
+the compressible one with uniform sliding), and the
+telescoping of face fluxes (a conservative scheme's cell residuals and edge fluxes sum to
+zero). Tolerances: round-off (1e-12 relative to the largest face flux).
+"""
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hdd_sim_ros.core.airbearing.design.slider_file import load_slider
+from hdd_sim_ros.core.airbearing.reynolds.equation import residual_and_jacobian
+from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients
+from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup, _ExtPattern, _ExtSetup
+from hdd_sim_ros.core.airbearing.reynolds.local_mesh import KIND_SUB, mesh_faces, refine, uniform_mesh
+from hdd_sim_ros.core.airbearing.steady.local_flight import LocalMeshOptions
+
+ROOT = Path(__file__).resolve().parents[1]
+FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
+L_M, W_M = 1.0e-3, 0.8e-3
+
+
+class _Flat:
+    """A flat slider: uniform gap at zero pitch and roll."""
+
+    length_m, width_m = L_M, W_M
+
+    def recess_m(self, x, y):
+        return np.zeros_like(np.asarray(x, float))
+
+
+def _mesh(seed=1, rounds=3):
+    """Three rounds of random halving on 8 x 8: every kind of level boundary (2:1)."""
+    rng = np.random.default_rng(seed)
+    m = uniform_mesh(L_M, W_M, 8, 8)
+    for _ in range(rounds):
+        m = refine(m, rng.random(m.n) < 0.2)
+    return m
+
+
+def _setup(mesh, interface="flux", scheme="tvd", compressible=False, slip="continuum", u=0.0):
+    return LocalSetup.build(_Flat(), mesh, lambda x, y: (u + 0 * x, 0 * x), ambient_pa=1e5,
+                            mean_free_path_m=65e-9, viscosity_pa_s=1.8e-5, slip=slip, h_ref_m=10e-9,
+                            compressible=compressible, scheme=scheme, interface=interface)
+
+
+def _positions(st):
+    """(X, Y) = (x, y)/L of every unknown: cell centres, then the ghosts on the edge faces."""
+    ef, mesh = st.faces, st.mesh
+    xc, yc = mesh.centres_m()
+    nu = st.pattern.n
+    X, Y = np.r_[xc, np.zeros(nu - mesh.n)], np.r_[yc, np.zeros(nu - mesh.n)]
+    for node, s in ((ef.a, ef.s_a), (ef.b, ef.s_b)):
+        g = (node >= mesh.n) & (node < nu)
+        t = 0.5 * (ef.t0[g] + ef.t1[g])
+        X[node[g]] = np.where(ef.axis[g] == 0, s[g], t)
+        Y[node[g]] = np.where(ef.axis[g] == 0, t, s[g])
+    return X / L_M, Y / L_M
+
+
+def test_local_mesh_tiles_the_slider_two_to_one():
+    m = _mesh()
+    assert np.isclose(m.area_m2().sum(), L_M * W_M, rtol=1e-14)
+    assert m.max_level == 3
+    f = mesh_faces(m)
+    inner = (f.lo >= 0) & (f.hi >= 0)
+    assert np.all(np.abs(m.level[f.lo[inner]] - m.level[f.hi[inner]]) <= 1)
+    # every cell's faces cover its perimeter exactly once
+    x0, x1, y0, y1 = m.bounds_m()
+    per = np.zeros(m.n)
+    for side in (f.lo, f.hi):
+        ok = side >= 0
+        np.add.at(per, side[ok], (f.t1_m - f.t0_m)[ok])
+    assert np.allclose(per, 2 * ((x1 - x0) + (y1 - y0)), rtol=1e-13)
+    assert np.count_nonzero(f.kind == KIND_SUB) > 0
+
+
+@pytest.mark.parametrize("scheme", ["power_law", "tvd"])
+def test_patch_linear_pressure_is_exact_across_levels(scheme):
+    """Incompressible, uniform gap, no sliding: P = a + bX + cY is the exact solution; with
+    flux matching every cell's residual vanishes to round-off."""
+    st = _setup(_mesh(), scheme=scheme)
+    X, Y = _positions(st)
+    P = 1.5 + 0.3 * X - 0.7 * Y
+    R, _ = residual_and_jacobian(st, face_coefficients(st, 10e-9, 0.0, 0.0), P)
+    scale = np.abs(face_coefficients(st, 10e-9, 0.0, 0.0).G).max()
+    assert np.abs(R[:st.mesh.n]).max() < 1e-12 * scale
+
+
+@pytest.mark.parametrize("scheme", ["power_law", "tvd"])
+def test_patch_uniform_pressure_is_exact_with_sliding(scheme):
+    st = _setup(_mesh(3), compressible=True, slip="fukui_kaneko", scheme=scheme, u=10.0)
+    c = face_coefficients(st, 10e-9, 0.0, 0.0)
+    R, _ = residual_and_jacobian(st, c, np.ones(st.pattern.n))
+    assert np.abs(R[:st.mesh.n]).max() < 1e-12 * np.abs(c.F).max()
+
+
+def test_interpolation_fallback_is_not_exact_for_a_linear_field():
+    """The reference's interpolated interface nodes (for comparison) miss the linear patch."""
+    st = _setup(_mesh(), interface="interpolation")
+    X, Y = _positions(st)
+    R, _ = residual_and_jacobian(st, face_coefficients(st, 10e-9, 0.0, 0.0), 1.5 + 0.3 * X - 0.7 * Y)
+    assert np.abs(R[:st.mesh.n]).max() > 1e-6 * np.abs(face_coefficients(st, 10e-9, 0.0, 0.0).G).max()
+
+
+def _imbalance(st, P, th):
+    """Sum of every face flux into the cells and out through the edge (the ghosts' rows with
+    their Dirichlet rows undone): zero iff no flux is lost at the level boundaries."""
+    ef = st.faces
+    ext = dataclasses.replace(ef, boundary=np.zeros(ef.n_ext, bool))
+    pat = _ExtPattern(ext, st.pattern.n, st.scheme == "tvd", True)
+    e = _ExtSetup(pat, st.compressible, st.scheme, st.slip, st.ext._lengths)
+    c = face_coefficients(st, *th)
+    R_ext, _ = residual_and_jacobian(e, c, ef.T @ P, jacobian=False)
+    return abs(float(pat.rows(R_ext).sum())), float(np.abs(c.F).max() + np.abs(c.G).max())
+
+
+@pytest.mark.parametrize("interface, conserves", [("flux", True), ("interpolation", False)])
+def test_mass_is_conserved_across_level_boundaries(interface, conserves):
+    """A rail slider, sliding, a non-trivial pressure: the face fluxes telescope exactly with
+    flux matching (sum zero to round-off); the interpolated interface loses mass."""
+    case = load_slider(FEMTO)
+    g = case.geometry
+    rng = np.random.default_rng(4)
+    m = uniform_mesh(g.length_m, g.width_m, 12, 10)
+    for _ in range(2):
+        m = refine(m, rng.random(m.n) < 0.3)
+    st = LocalSetup.build(g, m, lambda x, y: (20.0 + 0 * x, 2.0 + 0 * x), ambient_pa=1.013e5,
+                          mean_free_path_m=65e-9, viscosity_pa_s=1.8e-5, h_ref_m=10e-9,
+                          scheme="tvd", interface=interface)
+    P = 1.0 + rng.random(st.pattern.n)
+    P[st.pattern.boundary] = 1.0
+    imb, scale = _imbalance(st, P, (10e-9, 100e-6, 0.0))
+    if conserves:
+        assert imb < 1e-12 * scale * st.faces.a.size
+    else:
+        assert imb > 1e-6 * scale
+
+
+@pytest.mark.parametrize("field, value, needle", [
+    ("criterion", "curvature", "solver.criterion"),
+    ("ratio", 1.5, "solver.ratio"),
+    ("ratio", 0.0, "solver.ratio"),
+    ("levels", 0, "solver.levels"),
+])
+def test_local_mesh_bad_input_names_the_field(field, value, needle):
+    with pytest.raises(ValueError, match=needle) as err:
+        LocalMeshOptions(**{field: value})
+    assert "\n" not in str(err.value)
+    with pytest.raises(ValueError, match=needle) as err:
+        load_slider(FEMTO, {"solver.grid": "local", f"solver.{field}": value})
+    assert "\n" not in str(err.value)
