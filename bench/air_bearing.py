@@ -28,9 +28,17 @@ observed order (ratio of successive differences; "not monotone" when they change
 and the time-to-0.5 %: the median time of the cheapest grid whose FH is within 0.5 % of
 the extrapolated FH. Target: <= 3 s (CML Air on this machine: ~30 s at its adaptive
 513 x 513 grid, ~3 s at 257 x 257, 1.5 % off).
+
+``--compare`` (issue 12 part 5): per design, nodes, time and error to the converged FH for
+the uniform family, the graded one (``accurate``, today's adaptive default) and the local
+adaptive mesh (``solver.grid: local``; ``--local`` specs ``n,levels,ratio,criterion``:
+finest level equivalent to n x n nodes). The converged FH is the graded family's Richardson
+extrapolation from ``--grids`` (``--tfc3-grids``); nodes are the unknowns of the final
+system (cells and edge ghosts for the local mesh).
 """
 import argparse
 import cProfile
+import dataclasses
 import math
 import pstats
 import sys
@@ -123,6 +131,55 @@ def study(name, case, grids, repeat, options):
     return rows
 
 
+LOCAL_SPECS = {"femto_multidepth": ["257,3,0.02,pressure", "769,5,0.05,pressure"],
+               "tfc3 (CML)": ["257,3,0.02,pressure", "257,3,0.05,geometry"]}
+"""Default local-mesh settings of ``--compare`` per design."""
+
+
+def _nodes(r):
+    local = getattr(r, "local_mesh", None)
+    return local.nodes if local is not None else r.grid[0] * r.grid[1]
+
+
+def _timed(case, repeat, **options):
+    times, r = [], None
+    for _ in range(repeat):
+        r = fly_case(case, **options)
+        times.append(r.wall_time_s)
+    return r, float(np.median(times))
+
+
+def compare(name, case, grids, repeat, specs):
+    """Nodes, time and FH error of uniform, graded and local meshes against the graded
+    family's extrapolated FH."""
+    from hdd_sim_ros.core.airbearing.steady.fly import solver_settings
+    print(f"== {name}: uniform vs graded vs local, median of {repeat}")
+    rows = []
+    graded = []
+    for fam, opts in (("graded", FAMILIES["accurate"]), ("uniform", FAMILIES["uniform"])):
+        for n in grids:
+            r, t = _timed(case, repeat, grid=(n, n), scheme="tvd", grid_options=dict(opts))
+            rows.append((fam, f"{n}x{n}", r, t))
+            if fam == "graded":
+                graded.append(r.fh_m)
+    base = solver_settings(case)
+    for spec in specs:
+        n, levels, ratio, crit = spec.split(",")
+        local = dataclasses.replace(case, solver={**base, "grid": "local", "levels": int(levels),
+                                                  "ratio": float(ratio), "criterion": crit})
+        r, t = _timed(local, repeat, grid=(int(n), int(n)), scheme="tvd")
+        rows.append(("local", spec, r, t))
+    ext, p = richardson(grids, graded)
+    ref = ext if ext is not None else graded[-1]
+    what = f"Richardson, order {p:.2f}" if ext is not None else f"finest graded grid ({p})"
+    print(f"converged FH {ref * 1e9:.4f} nm ({what})")
+    print(f"{'family':8s} {'grid':22s} {'nodes':>7s} {'time s':>7s} {'FH nm':>9s} {'error %':>8s}")
+    for fam, grid, r, t in rows:
+        print(f"{fam:8s} {grid:22s} {_nodes(r):7d} {t:7.2f} {r.fh_m * 1e9:9.4f} "
+              f"{100 * (r.fh_m / ref - 1):+8.3f}{'' if r.converged else '  (not converged)'}", flush=True)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--grids", type=int, nargs="+", default=[65, 129, 193, 257])
@@ -132,8 +189,19 @@ def main():
                     help="Reynolds face flux (reynolds.SCHEMES)")
     ap.add_argument("--family", default="adaptive", choices=list(FAMILIES))
     ap.add_argument("--profile", action="store_true", help="cProfile the femto on the finest grid")
+    ap.add_argument("--compare", action="store_true",
+                    help="uniform vs graded vs local mesh: nodes, time, error to the converged FH")
+    ap.add_argument("--local", nargs="+", default=None,
+                    help="local-mesh specs n,levels,ratio,criterion for --compare (default per design)")
     args = ap.parse_args()
     t = time.perf_counter()
+    if args.compare:
+        for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),
+                                  ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids)):
+            if grids:
+                compare(name, case, grids, args.repeat, args.local or LOCAL_SPECS[name])
+        print(f"total {time.perf_counter() - t:.1f} s")
+        return
     for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),
                               ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids)):
         if not grids:

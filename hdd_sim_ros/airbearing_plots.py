@@ -17,7 +17,8 @@ from hdd_sim_ros.units import HZ_PER_KHZ, M_PER_MM, M_PER_NM, RAD_PER_URAD, S_PE
 DPI = 110
 
 
-def _map(path: Path, x_m, y_m, values, title: str, label: str, cmap: str, mark_xy_m=None) -> Path:
+def _map(path: Path, x_m, y_m, values, title: str, label: str, cmap: str, mark_xy_m=None,
+         cells_m=None) -> Path:
     x_mm = np.asarray(x_m) / M_PER_MM
     y_mm = np.asarray(y_m) / M_PER_MM
     aspect = (y_mm[-1] - y_mm[0]) / max(x_mm[-1] - x_mm[0], 1e-12)
@@ -26,6 +27,12 @@ def _map(path: Path, x_m, y_m, values, title: str, label: str, cmap: str, mark_x
     ax = fig.add_subplot(1, 1, 1)
     mesh = ax.pcolormesh(x_mm, y_mm, values, shading="auto", cmap=cmap)
     fig.colorbar(mesh, ax=ax, label=label)
+    if cells_m is not None:   # a local mesh: its cell outlines
+        from matplotlib.collections import LineCollection
+        x0, x1, y0, y1 = (np.asarray(v) / M_PER_MM for v in cells_m)
+        segs = np.stack([np.c_[x0, y0, x1, y0], np.c_[x1, y0, x1, y1], np.c_[x1, y1, x0, y1],
+                         np.c_[x0, y1, x0, y0]], axis=1).reshape(-1, 2, 2)
+        ax.add_collection(LineCollection(segs, colors="w", linewidths=0.2, alpha=0.6))
     if mark_xy_m is not None:
         ax.plot(mark_xy_m[0] / M_PER_MM, mark_xy_m[1] / M_PER_MM, "k+", markersize=12, mew=2,
                 label="minimum gap")
@@ -43,15 +50,18 @@ def write_steady_plots(result, ambient_pa: float, out_dir) -> list[Path]:
     """Write ``pressure.png`` and ``gap.png`` for an attitude result into ``out_dir``.
 
     ``result`` needs ``x_m`` (nx,), ``y_m`` (ny,), ``pressure_pa`` and ``gap_m`` (ny, nx),
-    ``fh_m``, ``pitch_rad``, ``roll_rad``, ``min_gap_m`` and ``min_gap_xy_m``.
+    ``fh_m``, ``pitch_rad``, ``roll_rad``, ``min_gap_m`` and ``min_gap_xy_m``; a local-mesh
+    result (``local_mesh`` not None) gets its cells drawn over the pressure map.
     """
+    local = getattr(result, "local_mesh", None)
+    cells = None if local is None else local.mesh.bounds_m()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     attitude = (f"FH {result.fh_m / M_PER_NM:.2f} nm, pitch {result.pitch_rad * 1e6:.1f} urad, "
                 f"roll {result.roll_rad * 1e6:.2f} urad")
     paths = [
         _map(out / "pressure.png", result.x_m, result.y_m, np.asarray(result.pressure_pa) / ambient_pa,
-             f"pressure  ({attitude})", "p / p_ambient", "viridis"),
+             f"pressure  ({attitude})", "p / p_ambient", "viridis", cells_m=cells),
         _map(out / "gap.png", result.x_m, result.y_m, np.log10(np.maximum(np.asarray(result.gap_m), 1e-10) / M_PER_NM),
              f"gap, log scale  (minimum {result.min_gap_m / M_PER_NM:.2f} nm)", "log10(gap / nm)", "magma_r",
              mark_xy_m=result.min_gap_xy_m),

@@ -53,7 +53,16 @@ def result_summary(result):
         "converged": bool(result.converged),
         "message": result.message,
         "wall_time_s": result.wall_time_s,
+        **_local_summary(result),
     }
+
+
+def _local_summary(result):
+    """``local_mesh``: cells per level and the unknowns of a local-mesh flight (else nothing)."""
+    local = getattr(result, "local_mesh", None)
+    if local is None:
+        return {}
+    return {"local_mesh": {"cells_per_level": [int(v) for v in local.mesh.counts()], "nodes": local.nodes}}
 
 
 def main(args):
@@ -79,6 +88,9 @@ def main(args):
               f"negative {summary['negative_force_gf']:.4f} gf)")
         print(f"grid {summary['grid']['nx']} x {summary['grid']['ny']}, {summary['iterations']} iterations, "
               f"{summary['wall_time_s']:.2f} s")
+        if "local_mesh" in summary:
+            print(f"local mesh: {summary['local_mesh']['nodes']} nodes, cells per level "
+                  f"{summary['local_mesh']['cells_per_level']}")
         for path in summary.get("plots", []):
             print(f"plot {path}")
     if not result.converged:

@@ -274,10 +274,12 @@ def tvd_face_value(setup, F, P, derivatives=True):
 
     (up/down/far = a/b/aa if F >= 0, b/a/bb otherwise; sigma = 0 without a far node):
     second order where P is smooth, first-order upwind at a pressure step (s1 s2 <= 0 or
-    very different slopes), no new extrema.
+    very different slopes), no new extrema. ``setup._lengths`` is (l2, l_a, l_b), or with
+    (d_a, d_b) the distances from a and b to the face when it is not midway (the local
+    mesh's sub-faces and edge faces): then P_f = P_up + sigma d_up.
     """
     pat = setup.pattern
-    l2, la, lb = setup._lengths
+    l2, la, lb = setup._lengths[:3]
     pos = F >= 0
     up = np.where(pos, pat.a, pat.b)
     down = np.where(pos, pat.b, pat.a)
@@ -292,13 +294,14 @@ def tvd_face_value(setup, F, P, derivatives=True):
     w = 1.0 / (s1 * s1 + s2 * s2 + TVD_EPS)
     act = u > 0
     sig = np.where(act, u * (s1 + s2) * w, 0.0)
-    Pf = Pu + 0.5 * l2 * sig
+    half = 0.5 * l2 if len(setup._lengths) == 3 else np.where(pos, setup._lengths[3], setup._lengths[4])
+    Pf = Pu + half * sig
     if not derivatives:
         return Pf, None
     ds1 = np.where(act, (s2 * s2 + 2.0 * u - 2.0 * s1 * sig) * w, 0.0)
     ds2 = np.where(act, (s1 * s1 + 2.0 * u - 2.0 * s2 * sig) * w, 0.0)
-    d_far = -0.5 * l2 * ds1 / l1s
-    d_down = 0.5 * ds2
+    d_far = -half * ds1 / l1s
+    d_down = (half / l2) * ds2
     d_up = 1.0 - d_far - d_down
     return Pf, (pos, d_up, d_down, d_far)
 

@@ -23,10 +23,12 @@ Interface nodes (``interface=``):
   mass is conserved across the level boundary exactly, and a linear pressure field is
   reproduced exactly (the difference P_f - P_v is along the normal). The correction is for
   the pressure-driven (diffusive) part only: the sub-face is two extended faces, (v, f)
-  carrying D (P_v - P_f) and (C, f) carrying the convection F P_face (upwind / tvd from
-  C's own value). Put in the convection, the correction couples f to its sibling
-  anti-diffusively (dJ/dP_f = -F/2 at cell Peclet numbers of ~100) and Newton diverged on
-  the femto's trailing pad. The uniform field stays exact (P_C = P_f).
+  carrying D (P_v - P_f) and (v_c, f) carrying the convection F P_face (upwind / tvd),
+  v_c being C's value at t_f interpolated from C's own tangential neighbours. With P_v in
+  the convection the correction couples f to its sibling anti-diffusively (dJ/dP_f = -F/2
+  at cell Peclet numbers of ~100) and Newton diverged on the femto's trailing pad; with
+  C's plain value the convection is first order along every level boundary. The uniform
+  field stays exact.
 * ``"interpolation"`` (the reference's treatment, 7.2.3, for comparison): each side sees
   the other through interpolated values and keeps its own flux: the fine cell's sub-face
   flux uses C's value interpolated along the face from C's own tangential neighbours
@@ -63,7 +65,8 @@ class ExtendedFaces:
     n_ext : extended nodes; a, b : (nf,) face ends; axis : (nf,) 0 x, 1 y
     s_a, s_b : (nf,) positions of a and b along the normal; t0, t1 : extent across
     aa, bb : (nf,) far nodes beyond a and b (a, b themselves where there is none)
-    s_aa, s_bb : their positions along the normal
+    s_aa, s_bb : their positions along the normal; s_face : (nf,) the face's (the tvd
+        reconstruction point: not midway on sub-faces and edge faces)
     part : (nf,) PART_BOTH (the whole face flux), PART_DIFFUSION (D (P_a - P_b) only) or
         PART_CONVECTION (F P_face only): the two halves of a flux-matched sub-face
     T : (n_ext, n_u) values from the unknowns; owner : (n_ext,) unknown whose row takes
@@ -86,6 +89,7 @@ class ExtendedFaces:
     owner: np.ndarray
     boundary: np.ndarray
     part: np.ndarray
+    s_face: np.ndarray
 
 
 PART_BOTH, PART_DIFFUSION, PART_CONVECTION = 0, 1, 2
@@ -116,10 +120,11 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
     cols_T = [np.arange(nc + ng)]
     vals_T = [np.ones(nc + ng)]
     owner = [np.arange(nc + ng)]
-    A, B, AX, SA, SB, T0, T1, PT = [], [], [], [], [], [], [], []
+    A, B, AX, SA, SB, T0, T1, PT, SF = [], [], [], [], [], [], [], [], []
 
-    def add(a, b, axis, sa, sb, t0, t1, part=PART_BOTH):
-        for lst, v in zip((A, B, AX, SA, SB, T0, T1), (a, b, axis, sa, sb, t0, t1)):
+    def add(a, b, axis, sa, sb, t0, t1, part=PART_BOTH, sf=None):
+        for lst, v in zip((A, B, AX, SA, SB, T0, T1, SF), (a, b, axis, sa, sb, t0, t1,
+                                                           0.5 * (sa + sb) if sf is None else sf)):
             lst.append(np.asarray(v))
         PT.append(np.full(np.asarray(a).size, part))
 
@@ -133,7 +138,7 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
     cpos = cen[ax, gcell]
     add(np.where(lo_is_ghost, ghost, gcell), np.where(lo_is_ghost, gcell, ghost), ax,
         np.where(lo_is_ghost, ghost_pos, cpos), np.where(lo_is_ghost, cpos, ghost_pos),
-        mf.t0_m[bnd], mf.t1_m[bnd])
+        mf.t0_m[bnd], mf.t1_m[bnd], sf=ghost_pos)
     # coarse-fine sub-faces
     k = np.flatnonzero(mf.kind == KIND_SUB)
     ax = mf.axis[k]
@@ -161,11 +166,20 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
         vals_T.append(wv)
         owner.append(np.full(k.size, -1))
     seg = (ax, cen[ax, np.where(fine_lo, f, C)], cen[ax, np.where(fine_lo, C, f)], mf.t0_m[k], mf.t1_m[k])
-    if interface == "flux":   # diffusion to the corrected value, convection from C's own
-        add(np.where(fine_lo, f, v), np.where(fine_lo, v, f), *seg, part=PART_DIFFUSION)
-        add(np.where(fine_lo, f, C), np.where(fine_lo, C, f), *seg, part=PART_CONVECTION)
+    if interface == "flux":
+        # diffusion to the fine-corrected value v; convection to C's value at t_f from C's
+        # own tangential neighbours (vc: no coupling of f to its sibling), both rows C's
+        vc = n_next + np.arange(k.size)
+        n_next += k.size
+        r, c, wv = _coarse_tangential(mesh, loc, C, ax, tf, cen)
+        rows_T.append(vc[r])
+        cols_T.append(c)
+        vals_T.append(wv)
+        owner.append(C)
+        add(np.where(fine_lo, f, v), np.where(fine_lo, v, f), *seg, part=PART_DIFFUSION, sf=mf.s_m[k])
+        add(np.where(fine_lo, f, vc), np.where(fine_lo, vc, f), *seg, part=PART_CONVECTION, sf=mf.s_m[k])
     else:
-        add(np.where(fine_lo, f, v), np.where(fine_lo, v, f), *seg)
+        add(np.where(fine_lo, f, v), np.where(fine_lo, v, f), *seg, sf=mf.s_m[k])
     if interface == "interpolation":
         # coarse side: one face over the whole coarse face to the mean of the two fine cells
         first = tf < ts
@@ -180,8 +194,8 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
         t_lo = np.minimum(mf.t0_m[k][kk], low[1 - axk, sib[kk]])
         t_hi = np.maximum(mf.t1_m[k][kk], mf.t1_m[k][kk] + (mf.t1_m[k][kk] - mf.t0_m[k][kk]))
         add(np.where(fl, wn, Ck), np.where(fl, Ck, wn), axk,
-            cen[axk, np.where(fl, f[kk], Ck)], cen[axk, np.where(fl, Ck, f[kk])], t_lo, t_hi)
-    a, b, axis, s_a, s_b, t0, t1, part = (np.concatenate(x) for x in (A, B, AX, SA, SB, T0, T1, PT))
+            cen[axk, np.where(fl, f[kk], Ck)], cen[axk, np.where(fl, Ck, f[kk])], t_lo, t_hi, sf=mf.s_m[k][kk])
+    a, b, axis, s_a, s_b, t0, t1, part, s_face = (np.concatenate(x) for x in (A, B, AX, SA, SB, T0, T1, PT, SF))
     n_ext = n_next
     T = sp.csr_matrix((np.concatenate(vals_T), (np.concatenate(rows_T), np.concatenate(cols_T))),
                       shape=(n_ext, nc + ng))
@@ -192,9 +206,11 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
     cell_of = np.full(n_ext, -1)
     cell_of[:nc] = np.arange(nc)
     cell_of[nc + ng:nc + ng + k.size] = C
+    if interface == "flux":
+        cell_of[nc + ng + k.size:nc + ng + 2 * k.size] = C
     aa, s_aa = _far(mesh, loc, a, axis, t0, t1, s_a, cell_of, cen, low, -1, mf, ghost, gcell)
     bb, s_bb = _far(mesh, loc, b, axis, t0, t1, s_b, cell_of, cen, low, +1, mf, ghost, gcell)
-    return ExtendedFaces(n_ext, a, b, axis, s_a, s_b, t0, t1, aa, bb, s_aa, s_bb, T, own, boundary, part)
+    return ExtendedFaces(n_ext, a, b, axis, s_a, s_b, t0, t1, aa, bb, s_aa, s_bb, T, own, boundary, part, s_face)
 
 
 def _coarse_tangential(mesh, loc, C, ax, tf, cen):
@@ -416,7 +432,7 @@ class LocalSetup:
         L = mesh.length_m
         la = np.where(pat.aa == ef.a, 0.0, (ef.s_a - ef.s_aa) / L)
         lb = np.where(pat.bb == ef.b, 0.0, (ef.s_bb - ef.s_b) / L)
-        lengths = ((ef.s_b - ef.s_a) / L, la, lb)
+        lengths = ((ef.s_b - ef.s_a) / L, la, lb, (ef.s_face - ef.s_a) / L, (ef.s_b - ef.s_face) / L)
         set_ = object.__setattr__
         set_(self, "ext", _ExtSetup(pat, self.compressible, self.scheme, self.slip, lengths))
         set_(self, "pattern", _UnknownPattern(n_u, ef.boundary[:n_u].copy()))
