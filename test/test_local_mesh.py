@@ -154,3 +154,22 @@ def test_local_mesh_bad_input_names_the_field(field, value, needle):
     with pytest.raises(ValueError, match=needle) as err:
         load_slider(FEMTO, {"solver.grid": "local", f"solver.{field}": value})
     assert "\n" not in str(err.value)
+
+
+@pytest.mark.slow
+def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
+    """The femto on a coarse local mesh (grid: local from the design file): the attitude Newton
+    converges, the film carries the preload (to the balance tolerance, 1e-4), the result
+    carries the mesh, and the pressure plot is written."""
+    from hdd_sim_ros.airbearing_plots import write_steady_plots
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": 65, "solver.ny": 65,
+                               "solver.levels": 1, "solver.ratio": 0.2})
+    r = fly_case(case)
+    assert r.converged, r.message
+    assert abs(r.load_n / case.conditions.preload_n - 1) < 1e-4
+    counts = r.local_mesh.mesh.counts()
+    assert counts.size == 2 and counts[1] > 0
+    assert r.local_mesh.nodes > r.local_mesh.mesh.n
+    paths = write_steady_plots(r, case.conditions.air.ambient_pa, tmp_path)
+    assert all(p.stat().st_size > 0 for p in paths)

@@ -92,6 +92,9 @@ class ExtendedFaces:
     s_face: np.ndarray
 
 
+P_FLOOR = 1e-6
+"""Smallest extended-node pressure ratio used in the residual (interface values only can
+fall below the cells')."""
 PART_BOTH, PART_DIFFUSION, PART_CONVECTION = 0, 1, 2
 """``ExtendedFaces.part``."""
 NO_CONDUCTANCE = 1e-250
@@ -495,7 +498,10 @@ class LocalSetup:
         if storage is not None:
             raise ValueError("local mesh: steady problems only (no storage term)")
         pat = self.ext.pattern
-        R_ext, data = residual_and_jacobian(self.ext, coeffs, self.faces.T @ P, jacobian=jacobian)
+        # interface values are combinations of cell values: keep them > 0 on wild iterates
+        # (a line search's trial; at a solution the floor is never active)
+        P_ext = np.maximum(self.faces.T @ P, P_FLOOR)
+        R_ext, data = residual_and_jacobian(self.ext, coeffs, P_ext, jacobian=jacobian)
         R = pat.rows(R_ext)
         return R, (pat.reduced(data) if jacobian else None)
 

@@ -5,10 +5,15 @@
 2. ``levels`` times: the criterion of reference eq. 7.12 (``pressure``: the cell pressure
    gradient, ambient at the edge; ``geometry``: the gradient of ln h, as
    :func:`.grid.geometry_features`, so a step onto a shallow pad counts as much as a deep
-   cavity wall) flags the cells with eps >= ratio * max eps (eqs. 7.13-7.14); they are
-   halved (2:1 balanced, :mod:`.local_mesh`), the pressure is carried over by the cells'
-   linear reconstruction, and the coupled (P, theta) Newton of :func:`.attitude.fly_level`
-   flies the new mesh (intermediate meshes to pressure updates < 1e-4).
+   cavity wall) flags the cells with eps >= Tol1 (eq. 7.14); they are halved (2:1
+   balanced, :mod:`.local_mesh`), the pressure is carried over by the cells' linear
+   reconstruction, and the coupled (P, theta) Newton of :func:`.attitude.fly_level` flies
+   the new mesh (intermediate meshes to pressure updates < 1e-4). Tol1 = ratio * max eps
+   is set once, on the base mesh (the reference's "pre-defined tolerance", eq. 7.13): a
+   region keeps refining while its resolved gradient stays above it. (Recomputed every
+   round, the trailing edge's ever steeper resolved gradient raises Tol1 and starves the
+   pads: femto FH 9.84 nm against the graded 10.63 with 10.9k nodes, 32 base cells, 5
+   levels, ratio 0.1.)
 
 The Reynolds system of a mesh is :class:`.local_assembly.LocalSetup` (the tensor grid's
 face fluxes, conservative flux matching between levels); its LU is the same sparse direct
@@ -26,13 +31,14 @@ import numpy as np
 
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import INTERFACES, LocalSetup
-from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, _Locator, cell_gradients, flag_cells,
-                                                            mesh_faces, refine, uniform_mesh)
+from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, _Locator, cell_gradients, mesh_faces,
+                                                            refine, uniform_mesh)
 from hdd_sim_ros.core.airbearing.steady.attitude import AttitudeResult, fly_attitude_newton, fly_level
 from hdd_sim_ros.core.airbearing.steady.balance import LevelProblem
 
-CRITERIA = ("pressure", "geometry")
-"""Refinement criteria of reference eq. 7.12."""
+CRITERIA = ("pressure", "geometry", "pressure+geometry")
+"""Refinement criteria of reference eq. 7.12 (both: a cell either flags is halved, as the
+graded family's ``adapt: pressure+geometry``)."""
 
 
 @dataclass(frozen=True)
@@ -155,12 +161,16 @@ def _carry_over(old: LocalSetup, P, new: LocalMesh, n_u_new: int):
     return np.maximum(out, 0.05)
 
 
-def _criterion(setup: LocalSetup, P, theta, criterion):
+def _criteria(setup: LocalSetup, P, theta, criterion):
+    """eps(N) of reference eq. 7.12 per criterion named in ``criterion``: {name: (nc,)}."""
     mesh = setup.mesh
     faces = mesh_faces(mesh)
-    if criterion == "pressure":
-        return cell_gradients(mesh, faces, P[:mesh.n], boundary_value=1.0)
-    return cell_gradients(mesh, faces, np.log(setup.cell_gap_m(*theta)), boundary_value=None)
+    out = {}
+    if "pressure" in criterion:
+        out["pressure"] = cell_gradients(mesh, faces, P[:mesh.n], boundary_value=1.0)
+    if "geometry" in criterion:
+        out["geometry"] = cell_gradients(mesh, faces, np.log(setup.cell_gap_m(*theta)), boundary_value=None)
+    return out
 
 
 def _on_nodes(setup: LocalSetup, P, theta):
@@ -204,9 +214,15 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
     air = conditions.air
     h_ref = float(theta[0])
     P, iters, level, setup, problem = None, 0, None, None, None
+    tol1 = None
     for k in range(options.levels + 1):
         if k > 0:
-            flags = flag_cells(_criterion(setup, level.P, level.theta, options.criterion), options.ratio)
+            eps = _criteria(setup, level.P, level.theta, options.criterion)
+            if tol1 is None:   # Tol1 = r max eps on the base mesh (eq. 7.13), then fixed
+                tol1 = {name: options.ratio * float(e.max()) for name, e in eps.items()}
+            flags = np.zeros(mesh.n, bool)
+            for name, e in eps.items():
+                flags |= e >= tol1[name]
             mesh = refine(mesh, flags)
         # the cold start on the base mesh with the robust power-law flux (as the graded
         # family's adapting flight), the refined meshes with ``scheme``
