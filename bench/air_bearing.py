@@ -53,6 +53,7 @@ sys.path.insert(0, str(ROOT))
 from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case  # noqa: E402
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
+ISLAND = ROOT / "bench" / "designs" / "pico_island.yaml"
 TFC3 = ROOT / "config" / "cml_cases" / "tfc3"
 
 
@@ -131,8 +132,9 @@ def study(name, case, grids, repeat, options):
     return rows
 
 
-LOCAL_SPECS = {"femto_multidepth": ["257,3,0.02,pressure", "769,5,0.05,pressure"],
-               "tfc3 (CML)": ["257,3,0.02,pressure", "257,3,0.05,geometry"]}
+LOCAL_SPECS = {"femto_multidepth": ["257,3,0.02,pressure", "385,4,0.02,pressure"],
+               "tfc3 (CML)": ["257,3,0.02,pressure", "257,3,0.02,pressure+geometry"],
+               "pico_island": ["257,3,0.05,pressure", "385,4,0.05,pressure"]}
 """Default local-mesh settings of ``--compare`` per design."""
 
 
@@ -191,13 +193,16 @@ def main():
     ap.add_argument("--profile", action="store_true", help="cProfile the femto on the finest grid")
     ap.add_argument("--compare", action="store_true",
                     help="uniform vs graded vs local mesh: nodes, time, error to the converged FH")
+    ap.add_argument("--island-grids", type=int, nargs="*", default=[129, 193, 257],
+                    help="graded/uniform grids of the small-feature design (bench/designs/pico_island.yaml)")
     ap.add_argument("--local", nargs="+", default=None,
                     help="local-mesh specs n,levels,ratio,criterion for --compare (default per design)")
     args = ap.parse_args()
     t = time.perf_counter()
     if args.compare:
         for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),
-                                  ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids)):
+                                  ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids),
+                                  ("pico_island", load_case(slider=ISLAND), args.island_grids)):
             if grids:
                 compare(name, case, grids, args.repeat, args.local or LOCAL_SPECS[name])
         print(f"total {time.perf_counter() - t:.1f} s")

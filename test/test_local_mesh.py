@@ -173,3 +173,44 @@ def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
     assert r.local_mesh.nodes > r.local_mesh.mesh.n
     paths = write_steady_plots(r, case.conditions.air.ambient_pa, tmp_path)
     assert all(p.stat().st_size > 0 for p in paths)
+
+
+class _Wavy:
+    """A smooth slider (no rails): a 5 nm sinusoidal recess, so the level boundaries, not rail
+    edges inside cells, are what a refinement changes."""
+
+    length_m, width_m = 0.85e-3, 0.7e-3
+
+    def recess_m(self, x, y):
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        return 5e-9 * np.sin(np.pi * x / self.length_m) ** 2 * np.cos(2 * np.pi * y / self.width_m)
+
+
+def _wavy_load(mesh, interface):
+    from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds
+    st = LocalSetup.build(_Wavy(), mesh, lambda x, y: (15.0 + 0 * x, 2.0 + 0 * x), ambient_pa=1.01325e5,
+                          mean_free_path_m=6.5e-8, viscosity_pa_s=1.85e-5, h_ref_m=10e-9, scheme="tvd",
+                          interface=interface)
+    th = (15e-9, 100e-6, 2e-6)
+    sol = solve_reynolds(st, face_coefficients(st, *th), None)
+    assert sol.converged
+    return float(st.mesh.area_m2() @ (sol.P[:mesh.n] - 1.0))
+
+
+@pytest.mark.slow
+def test_level_boundaries_keep_the_converged_load_with_flux_matching():
+    """Smooth film, compressible, slip, sliding in x and y: the uniform 32 x 32 and 64 x 64
+    meshes agree on the load to 0.05 % (the converged reference); two rounds of random
+    halving (half the cells on level boundaries) keep it within 0.1 % with flux matching,
+    while the reference's interpolated interface nodes lose > 3 % (measured 7 %: the
+    non-conservative fluxes leak mass at every level boundary)."""
+    w = _Wavy()
+    ref = _wavy_load(uniform_mesh(w.length_m, w.width_m, 32, 32), "flux")
+    fine = _wavy_load(uniform_mesh(w.length_m, w.width_m, 64, 64), "flux")
+    assert abs(fine / ref - 1) < 5e-4
+    rng = np.random.default_rng(0)
+    m = uniform_mesh(w.length_m, w.width_m, 32, 32)
+    for _ in range(2):
+        m = refine(m, rng.random(m.n) < 0.4)
+    assert abs(_wavy_load(m, "flux") / ref - 1) < 1e-3
+    assert _wavy_load(m, "interpolation") / ref - 1 < -0.03
