@@ -11,6 +11,9 @@ Workflow
    (:mod:`.equation`, dissertation eq. 2.24); its squeeze term in time, BDF2
    (:mod:`.transient`), on the floored gap at and past contact (:mod:`.gap_floor`); a
    step that cannot be taken raises :class:`.transient.FilmStepFailed`.
+   Or on a local adaptive mesh (:mod:`.local_mesh`: cells halved where a criterion flags
+   them, 2:1 balanced; :mod:`.local_assembly`: the same face fluxes on its cells, flux
+   matching at the level boundaries, the same Newton and sparse LU).
 4. Interfacial forces of the gap (:mod:`.interface_forces`: intermolecular, electrostatic,
    asperity contact, eqs. 2.25-2.27; the stiff default contact law below the floor).
 """

@@ -253,11 +253,12 @@ def _far(mesh, loc, node, axis, t0, t1, s_node, cell_of, cen, low, direction, mf
     ok = c >= 0
     cc = np.where(ok, c, 0)
     u = loc.unit()[cc]
-    unit_m = np.array([mesh.length_m / (mesh.nx0 << loc.top), mesh.width_m / (mesh.ny0 << loc.top)])
     # the unit just beyond the cell's face on that side, at the low end of the face's extent
     un = np.where(axis == 0, mesh.i[cc], mesh.j[cc]) * u
     un = un - 1 if direction < 0 else un + u
-    ut = np.floor((t0 + 0.25 * (t1 - t0)) / unit_m[1 - axis]).astype(np.int64)
+    tq = t0 + 0.25 * (t1 - t0)
+    qx, qy = loc.units_of(tq, tq)
+    ut = np.where(axis == 0, qy, qx)
     ux, uy = np.where(axis == 0, un, ut), np.where(axis == 0, ut, un)
     nb = loc.find(ux, uy)
     inside = ok & (nb >= 0)

@@ -39,7 +39,10 @@ class LocalMesh:
     """Leaf cells of the local mesh.
 
     length_m, width_m : slider size (m); nx0, ny0 : base cells
-    level, i, j : (nc,) int, cell level and its index on that level's uniform grid
+    level, i, j : (nc,) int, cell level and its index on that level's grid
+    x_lines_m, y_lines_m : (nx0 + 1,), (ny0 + 1,) the base mesh's lines (m; None: uniform);
+        a level-l line lies midway between level-(l-1) lines, so a rail edge on a base
+        line is a cell face on every level
     """
 
     length_m: float
@@ -49,11 +52,30 @@ class LocalMesh:
     level: np.ndarray
     i: np.ndarray
     j: np.ndarray
+    x_lines_m: np.ndarray = None
+    y_lines_m: np.ndarray = None
 
     def __post_init__(self):
         if int(self.nx0) < 2 or int(self.ny0) < 2:
             raise ValueError(f"local mesh: need >= 2 base cells per direction, got {self.nx0} x {self.ny0}")
+        for name, n, size in (("x_lines_m", self.nx0, self.length_m), ("y_lines_m", self.ny0, self.width_m)):
+            v = getattr(self, name)
+            v = np.linspace(0.0, size, n + 1) if v is None else np.asarray(v, float)
+            if v.shape != (n + 1,) or np.any(np.diff(v) <= 0):
+                raise ValueError(f"local mesh: {name} must be {n + 1} increasing positions")
+            object.__setattr__(self, name, v)
 
+    def x_at(self, s):
+        """x (m) at base-index coordinate s (the base lines are s = 0, 1, ..., nx0)."""
+        return np.interp(s, np.arange(self.nx0 + 1), self.x_lines_m)
+
+    def y_at(self, s):
+        return np.interp(s, np.arange(self.ny0 + 1), self.y_lines_m)
+
+    def index_of(self, x_m, y_m):
+        """Base-index coordinates (s_x, s_y) of points (m): the inverse of x_at, y_at."""
+        return (np.interp(x_m, self.x_lines_m, np.arange(self.nx0 + 1)),
+                np.interp(y_m, self.y_lines_m, np.arange(self.ny0 + 1)))
     @property
     def n(self) -> int:
         return int(self.level.size)
@@ -64,18 +86,19 @@ class LocalMesh:
 
     def size_m(self):
         """(dx, dy) of every cell, each (nc,) (m)."""
-        f = 2.0 ** -self.level
-        return self.length_m / self.nx0 * f, self.width_m / self.ny0 * f
+        x0, x1, y0, y1 = self.bounds_m()
+        return x1 - x0, y1 - y0
 
     def bounds_m(self):
         """(x0, x1, y0, y1) of every cell, each (nc,) (m)."""
-        dx, dy = self.size_m()
-        return self.i * dx, (self.i + 1) * dx, self.j * dy, (self.j + 1) * dy
+        f = 2.0 ** -self.level
+        return (self.x_at(self.i * f), self.x_at((self.i + 1) * f),
+                self.y_at(self.j * f), self.y_at((self.j + 1) * f))
 
     def centres_m(self):
-        """(xc, yc) cell centres, each (nc,) (m)."""
-        dx, dy = self.size_m()
-        return (self.i + 0.5) * dx, (self.j + 0.5) * dy
+        """(xc, yc) cell centres (mid-points of the bounds), each (nc,) (m)."""
+        x0, x1, y0, y1 = self.bounds_m()
+        return 0.5 * (x0 + x1), 0.5 * (y0 + y1)
 
     def area_m2(self):
         dx, dy = self.size_m()
@@ -86,11 +109,12 @@ class LocalMesh:
         return np.bincount(self.level, minlength=self.max_level + 1)
 
 
-def uniform_mesh(length_m: float, width_m: float, nx0: int, ny0: int) -> LocalMesh:
-    """The base mesh: nx0 x ny0 cells of level 0."""
+def uniform_mesh(length_m: float, width_m: float, nx0: int, ny0: int, x_lines_m=None, y_lines_m=None) -> LocalMesh:
+    """The base mesh: nx0 x ny0 cells of level 0 (on the given lines; uniform by default)."""
     j, i = np.mgrid[0:int(ny0), 0:int(nx0)]
     z = np.zeros(i.size, np.int64)
-    return LocalMesh(float(length_m), float(width_m), int(nx0), int(ny0), z, i.ravel(), j.ravel())
+    return LocalMesh(float(length_m), float(width_m), int(nx0), int(ny0), z, i.ravel(), j.ravel(),
+                     x_lines_m, y_lines_m)
 
 
 class _Locator:
@@ -110,6 +134,13 @@ class _Locator:
     def unit(self):
         """Size of every cell in finest units, (nc,)."""
         return np.left_shift(1, self.top - self.mesh.level)
+
+    def units_of(self, x_m, y_m):
+        """The finest units (ux, uy) containing points (m)."""
+        sx, sy = self.mesh.index_of(x_m, y_m)
+        f = float(1 << self.top)
+        return (np.minimum(np.floor(sx * f), self.nux - 1).astype(np.int64),
+                np.minimum(np.floor(sy * f), self.nuy - 1).astype(np.int64))
 
     def find(self, ux, uy):
         """Leaf cell containing unit (ux, uy) (arrays), -1 outside the slider."""
@@ -167,7 +198,7 @@ def _split(mesh: LocalMesh, flags) -> LocalMesh:
     lev = np.r_[mesh.level[keep], np.repeat(mesh.level[k] + 1, 4)]
     ii = np.r_[mesh.i[keep], (2 * mesh.i[k][:, None] + di[None]).ravel()]
     jj = np.r_[mesh.j[keep], (2 * mesh.j[k][:, None] + dj[None]).ravel()]
-    return LocalMesh(mesh.length_m, mesh.width_m, mesh.nx0, mesh.ny0, lev, ii, jj)
+    return LocalMesh(mesh.length_m, mesh.width_m, mesh.nx0, mesh.ny0, lev, ii, jj, mesh.x_lines_m, mesh.y_lines_m)
 
 
 @dataclass(frozen=True)

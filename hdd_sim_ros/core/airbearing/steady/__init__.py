@@ -8,6 +8,9 @@ Modules
 :mod:`.coupled_newton`
     The coupled pressure + attitude Newton of a grid level (a bordered system on the
     Reynolds LU) and the attitude sensitivities.
+:mod:`.local_flight`
+    :func:`~.local_flight.solve_attitude_local`: the same Newton on the local adaptive mesh
+    (``solver.grid: local``), refined level by level from a uniform base mesh.
 :mod:`.fly`
     A loaded case mapped onto :func:`~.attitude.solve_attitude` (what the CLI and nodes call).
 """

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
+from hdd_sim_ros.core.airbearing.reynolds.grid import graded_coords
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import INTERFACES, LocalSetup
 from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, _Locator, cell_gradients, mesh_faces,
                                                             refine, uniform_mesh)
@@ -136,6 +137,21 @@ class LocalForceBalance:
         return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
 
 
+def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
+    """The base mesh: nx0 x ny0 cells whose lines are stretched onto the rail edges
+    (``edges_x_m``/``edges_y_m``) by the piecewise-linear stretch of :func:`.grid.graded_coords`
+    (crowded edges skipped), so those edges are cell faces on every level: a rail edge
+    inside a cell puts the limiter's first-order error at a kink of the pressure where the
+    edge happens to fall, and FH then wanders with the mesh (as the tensor grid's
+    snapped family)."""
+    L, W = float(geometry.length_m), float(geometry.width_m)
+    ex = geometry.edges_x_m() if hasattr(geometry, "edges_x_m") else ()
+    ey = geometry.edges_y_m() if hasattr(geometry, "edges_y_m") else ()
+    x = graded_coords(nx0 + 1, L, (), align=ex, base_intervals=nx0)
+    y = graded_coords(ny0 + 1, W, (), align=ey, base_intervals=ny0)
+    return uniform_mesh(L, W, nx0, ny0, x, y)
+
+
 def _velocity(conditions, mesh, velocity):
     if velocity is not None:
         return velocity
@@ -152,9 +168,7 @@ def _carry_over(old: LocalSetup, P, new: LocalMesh, n_u_new: int):
     gx, gy = old.cell_gradient(P)
     xc, yc = new.centres_m()
     loc = _Locator(mesh)
-    ux = np.floor(xc / (mesh.length_m / (mesh.nx0 << loc.top))).astype(np.int64)
-    uy = np.floor(yc / (mesh.width_m / (mesh.ny0 << loc.top))).astype(np.int64)
-    c = loc.find(ux, uy)
+    c = loc.find(*loc.units_of(xc, yc))
     ox, oy = mesh.centres_m()
     out = np.ones(n_u_new)
     out[:new.n] = P[c] + gx[c] * (xc - ox[c]) + gy[c] * (yc - oy[c])
@@ -178,8 +192,8 @@ def _on_nodes(setup: LocalSetup, P, theta):
     (x_m, y_m, P (ny, nx), gap (ny, nx)); P piecewise constant per cell, 1 on the edge."""
     mesh = setup.mesh
     loc = _Locator(mesh)
-    x = np.linspace(0.0, mesh.length_m, loc.nux + 1)
-    y = np.linspace(0.0, mesh.width_m, loc.nuy + 1)
+    x = mesh.x_at(np.arange(loc.nux + 1) / float(1 << loc.top))
+    y = mesh.y_at(np.arange(loc.nuy + 1) / float(1 << loc.top))
     ux = np.minimum(np.arange(x.size), loc.nux - 1)
     uy = np.minimum(np.arange(y.size), loc.nuy - 1)
     c = loc.find(ux[None, :] + 0 * uy[:, None], uy[:, None] + 0 * ux[None, :])
@@ -209,7 +223,7 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
         raise ValueError("solver.grid: local does not model bit-patterned media; use grid: adaptive")
     theta = np.array([15e-9, 100e-6, 0.0] if initial is None else [float(v) for v in initial])
     nx0, ny0 = options.base_cells(*grid)
-    mesh = uniform_mesh(geometry.length_m, geometry.width_m, nx0, ny0)
+    mesh = base_mesh(geometry, nx0, ny0)
     vel = _velocity(conditions, mesh, velocity)
     air = conditions.air
     h_ref = float(theta[0])
@@ -262,4 +276,4 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
         local_mesh=LocalMeshField(mesh, P[:mesh.n] * pa))
 
 
-__all__ = ["LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
+__all__ = ["base_mesh", "LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
