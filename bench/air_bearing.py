@@ -179,6 +179,14 @@ def compare(name, case, grids, repeat, specs):
     for fam, grid, r, t in rows:
         print(f"{fam:8s} {grid:22s} {_nodes(r):7d} {t:7.2f} {r.fh_m * 1e9:9.4f} "
               f"{100 * (r.fh_m / ref - 1):+8.3f}{'' if r.converged else '  (not converged)'}", flush=True)
+    for fam in ("uniform", "graded", "local"):
+        ok = [(t, grid, _nodes(r)) for f, grid, r, t in rows
+              if f == fam and r.converged and abs(r.fh_m / ref - 1) <= 5e-3]
+        if ok:
+            t, grid, nodes = min(ok)
+            print(f"time to 0.5 % ({fam}): {t:.2f} s ({grid}, {nodes} nodes)")
+        else:
+            print(f"time to 0.5 % ({fam}): none of its meshes within 0.5 %")
     return rows
 
 

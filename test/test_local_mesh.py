@@ -214,3 +214,20 @@ def test_level_boundaries_keep_the_converged_load_with_flux_matching():
         m = refine(m, rng.random(m.n) < 0.4)
     assert abs(_wavy_load(m, "flux") / ref - 1) < 1e-3
     assert _wavy_load(m, "interpolation") / ref - 1 < -0.03
+
+
+@pytest.mark.slow
+def test_local_mesh_femto_fh_converges_with_levels():
+    """The femto on the local mesh (pressure criterion, ratio 0.02): 3 levels on 32 base cells
+    and 4 levels on 24 agree on FH within 0.3 % (measured 0.07 %: 10.342 / 10.335 nm, 21k /
+    48k nodes). Not the graded family's value: that is 10.60 / 10.63 nm (129 / 193), 2.8 %
+    higher (README, air bearing: unresolved)."""
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+    fh = []
+    for n, levels in ((257, 3), (385, 4)):
+        case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
+                                   "solver.levels": levels, "solver.ratio": 0.02})
+        r = fly_case(case)
+        assert r.converged, r.message
+        fh.append(r.fh_m)
+    assert abs(fh[1] / fh[0] - 1) < 3e-3
