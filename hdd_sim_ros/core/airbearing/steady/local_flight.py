@@ -9,11 +9,15 @@
    balanced, :mod:`.local_mesh`), the pressure is carried over by the cells' linear
    reconstruction, and the coupled (P, theta) Newton of :func:`.attitude.fly_level` flies
    the new mesh (intermediate meshes to pressure updates < 1e-4). Tol1 = ratio * max eps
-   is set once, on the base mesh (the reference's "pre-defined tolerance", eq. 7.13): a
-   region keeps refining while its resolved gradient stays above it. (Recomputed every
-   round, the trailing edge's ever steeper resolved gradient raises Tol1 and starves the
-   pads: femto FH 9.84 nm against the graded 10.63 with 10.9k nodes, 32 base cells, 5
-   levels, ratio 0.1.)
+   is set once, on the base mesh (the reference's "pre-defined tolerance", eq. 7.13), and
+   a cell of level l is halved when eps >= 2^l Tol1: the gradient in units of the base
+   cell's size is compared with that of its own (eps h / h0), so the steepest regions get
+   the most levels, as the graded family's spacing ~ 1/eps. Measured on the femto
+   (ratio 0.02): with Tol1 recomputed every round the trailing edge's ever steeper
+   resolved gradient raises it and starves the pads (FH 9.84 nm, 10.9k nodes, 5 levels,
+   ratio 0.1); with a fixed Tol1 and no 2^l, FH 10.342 / 10.335 nm at 21k / 48k nodes
+   (finest 1/256, 1/384); with 2^l, 10.383 / 10.400 nm at 35k / 54k nodes (finest 1/1024,
+   1/2048), toward the graded family's 10.60 / 10.63 (129 / 193; README).
 
 The Reynolds system of a mesh is :class:`.local_assembly.LocalSetup` (the tensor grid's
 face fluxes, conservative flux matching between levels); its LU is the same sparse direct
@@ -235,8 +239,8 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
             if tol1 is None:   # Tol1 = r max eps on the base mesh (eq. 7.13), then fixed
                 tol1 = {name: options.ratio * float(e.max()) for name, e in eps.items()}
             flags = np.zeros(mesh.n, bool)
-            for name, e in eps.items():
-                flags |= e >= tol1[name]
+            for name, e in eps.items():   # Tol1 in base-cell units: 2^l on level l
+                flags |= e >= tol1[name] * 2.0 ** mesh.level
             mesh = refine(mesh, flags)
         # the cold start on the base mesh with the robust power-law flux (as the graded
         # family's adapting flight), the refined meshes with ``scheme``
