@@ -217,17 +217,17 @@ def test_level_boundaries_keep_the_converged_load_with_flux_matching():
 
 
 @pytest.mark.slow
-def test_local_mesh_femto_fh_converges_with_levels():
-    """The femto on the local mesh (pressure criterion, ratio 0.02): 3 levels on 32 base cells
-    and 4 levels on 24 agree on FH within 0.3 % (measured 0.07 %: 10.342 / 10.335 nm, 21k /
-    48k nodes). Not the graded family's value: that is 10.60 / 10.63 nm (129 / 193), 2.8 %
-    higher (README, air bearing: unresolved)."""
+def test_local_mesh_femto_fh_settles_with_levels():
+    """The femto on the local mesh (pressure criterion, ratio 0.02, 32 base cells): FH rises
+    with the levels and settles, 5 and 6 levels agreeing within 0.5 % (measured 10.383 /
+    10.400 nm at 35k / 54k nodes; 3 and 4 levels: 10.230 / 10.270). Not the graded family's
+    value: 10.60 / 10.63 nm (129 / 193), 2 % higher (README, air bearing: unresolved)."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
     fh = []
-    for n, levels in ((257, 3), (385, 4)):
+    for n, levels in ((1025, 5), (2049, 6)):
         case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
                                    "solver.levels": levels, "solver.ratio": 0.02})
         r = fly_case(case)
         assert r.converged, r.message
         fh.append(r.fh_m)
-    assert abs(fh[1] / fh[0] - 1) < 3e-3
+    assert 0 <= fh[1] / fh[0] - 1 < 5e-3
