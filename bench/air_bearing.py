@@ -192,7 +192,7 @@ def compare(name, case, grids, repeat, specs):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--grids", type=int, nargs="+", default=[65, 129, 193, 257])
+    ap.add_argument("--grids", type=int, nargs="*", default=[65, 129, 193, 257])
     ap.add_argument("--tfc3-grids", type=int, nargs="*", default=[65, 129, 193])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--scheme", default="tvd", choices=["tvd", "power_law", "exponential"],
