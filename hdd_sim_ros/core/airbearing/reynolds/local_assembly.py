@@ -48,7 +48,7 @@ from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import TOUCHING, Fac
 from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
 from hdd_sim_ros.core.airbearing.reynolds.flow_factor import flow_factor
 from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (KIND_BOUNDARY, KIND_SAME, KIND_SUB, LocalMesh,
-                                                            _Locator, mesh_faces)
+                                                            Locator, mesh_faces)
 
 SQRT_PI = math.sqrt(math.pi)
 INTERFACES = ("flux", "interpolation")
@@ -106,7 +106,7 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
     if interface not in INTERFACES:
         raise ValueError(f"interface: {interface!r} unknown; valid: {', '.join(INTERFACES)}")
     mf = mesh_faces(mesh)
-    loc = _Locator(mesh)
+    loc = Locator(mesh)
     nc = mesh.n
     xc, yc = mesh.centres_m()
     cen = np.stack([xc, yc])

@@ -117,7 +117,7 @@ def uniform_mesh(length_m: float, width_m: float, nx0: int, ny0: int, x_lines_m=
                      x_lines_m, y_lines_m)
 
 
-class _Locator:
+class Locator:
     """Which leaf cell contains a finest-level unit cell (ux, uy): per level the grid of
     leaf ids (-1 where the level has no leaf)."""
 
@@ -156,7 +156,7 @@ class _Locator:
         return out
 
 
-def _neighbours(mesh: LocalMesh, loc: _Locator, side: int):
+def _neighbours(mesh: LocalMesh, loc: Locator, side: int):
     """Leaf cell across each cell's face ``side`` (0 west, 1 east, 2 south, 3 north), at
     the face's low end (-1 outside)."""
     u = loc.unit()
@@ -179,7 +179,7 @@ def refine(mesh: LocalMesh, flags) -> LocalMesh:
         raise ValueError(f"refine: flags need shape ({mesh.n},), got {flags.shape}")
     while True:
         mesh = _split(mesh, flags)
-        loc = _Locator(mesh)
+        loc = Locator(mesh)
         flags = np.zeros(mesh.n, bool)
         for side in range(4):
             nb = _neighbours(mesh, loc, side)
@@ -230,7 +230,7 @@ class MeshFaces:
 def mesh_faces(mesh: LocalMesh) -> MeshFaces:
     """All faces: same-level faces from the low cell, sub-faces from the fine cell (a coarser
     cell across), boundary faces from the cell on the edge."""
-    loc = _Locator(mesh)
+    loc = Locator(mesh)
     x0, x1, y0, y1 = mesh.bounds_m()
     lev = mesh.level
     cells = np.arange(mesh.n)
@@ -308,5 +308,5 @@ def flag_cells(eps, ratio: float):
     return eps >= ratio * float(eps.max(initial=0.0)) if eps.max(initial=0.0) > 0 else np.zeros(eps.size, bool)
 
 
-__all__ = ["LocalMesh", "MeshFaces", "uniform_mesh", "refine", "mesh_faces", "cell_gradients",
+__all__ = ["LocalMesh", "Locator", "MeshFaces", "uniform_mesh", "refine", "mesh_faces", "cell_gradients",
            "flag_cells", "KIND_SAME", "KIND_SUB", "KIND_BOUNDARY"]

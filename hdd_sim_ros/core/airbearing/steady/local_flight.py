@@ -36,7 +36,7 @@ import numpy as np
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
 from hdd_sim_ros.core.airbearing.reynolds.grid import graded_coords
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import INTERFACES, LocalSetup
-from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, _Locator, cell_gradients, mesh_faces,
+from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, Locator, cell_gradients, mesh_faces,
                                                             refine, uniform_mesh)
 from hdd_sim_ros.core.airbearing.steady.attitude import AttitudeResult, fly_attitude_newton, fly_level
 from hdd_sim_ros.core.airbearing.steady.balance import LevelProblem
@@ -171,7 +171,7 @@ def _carry_over(old: LocalSetup, P, new: LocalMesh, n_u_new: int):
     mesh = old.mesh
     gx, gy = old.cell_gradient(P)
     xc, yc = new.centres_m()
-    loc = _Locator(mesh)
+    loc = Locator(mesh)
     c = loc.find(*loc.units_of(xc, yc))
     ox, oy = mesh.centres_m()
     out = np.ones(n_u_new)
@@ -195,7 +195,7 @@ def _on_nodes(setup: LocalSetup, P, theta):
     """Cell pressures and the gap on the finest level's uniform node grid (for plots):
     (x_m, y_m, P (ny, nx), gap (ny, nx)); P piecewise constant per cell, 1 on the edge."""
     mesh = setup.mesh
-    loc = _Locator(mesh)
+    loc = Locator(mesh)
     x = mesh.x_at(np.arange(loc.nux + 1) / float(1 << loc.top))
     y = mesh.y_at(np.arange(loc.nuy + 1) / float(1 << loc.top))
     ux = np.minimum(np.arange(x.size), loc.nux - 1)
