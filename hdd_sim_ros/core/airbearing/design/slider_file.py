@@ -130,7 +130,7 @@ SOLVER_PRESETS = {
 DEFAULT_PRESET = "accurate"
 """The preset of a design (or CML import) that names none: accurate by default (issue 12)."""
 SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive", "local"),
-                  "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry")}
+                  "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry", "pressure+geometry")}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
 FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamaker_a_j", 1.0),
               "hamaker_b_jm6": ("hamaker_b_jm6", 1.0), "electrostatic": ("electrostatic", None),
