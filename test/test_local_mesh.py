@@ -158,12 +158,13 @@ def test_local_mesh_bad_input_names_the_field(field, value, needle):
 
 @pytest.mark.slow
 def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
-    """The femto on a coarse local mesh (grid: local from the design file): the attitude Newton
+    """The femto on a coarse local mesh (grid: local from the design file, 64 base cells; on
+    32 the base flight fails to balance, which the result reports): the attitude Newton
     converges, the film carries the preload (to the balance tolerance, 1e-4), the result
     carries the mesh, and the pressure plot is written."""
     from hdd_sim_ros.airbearing_plots import write_steady_plots
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
-    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": 65, "solver.ny": 65,
+    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": 129, "solver.ny": 129,
                                "solver.levels": 1, "solver.ratio": 0.2})
     r = fly_case(case)
     assert r.converged, r.message
@@ -218,13 +219,14 @@ def test_level_boundaries_keep_the_converged_load_with_flux_matching():
 
 @pytest.mark.slow
 def test_local_mesh_femto_fh_settles_with_levels():
-    """The femto on the local mesh (pressure criterion, ratio 0.02, 32 base cells): FH rises
-    with the levels and settles, 5 and 6 levels agreeing within 0.5 % (measured 10.383 /
-    10.400 nm at 35k / 54k nodes; 3 and 4 levels: 10.230 / 10.270). Not the graded family's
-    value: 10.60 / 10.63 nm (129 / 193), 2 % higher (README, air bearing: unresolved)."""
+    """The femto on the local mesh (pressure criterion, ratio 0.02, 64 base cells): FH rises
+    with the levels by shrinking steps, 3 and 4 levels within 0.5 % (measured 10.415 /
+    10.451 / 10.473 nm with 2 / 3 / 4 levels, 13.5k / 26k / 42k nodes). Not the graded
+    family's value: 10.60 / 10.63 nm (129 / 193), 1.5 % higher (README, air bearing:
+    unresolved)."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
     fh = []
-    for n, levels in ((1025, 5), (2049, 6)):
+    for n, levels in ((513, 3), (1025, 4)):
         case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
                                    "solver.levels": levels, "solver.ratio": 0.02})
         r = fly_case(case)
