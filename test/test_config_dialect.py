@@ -79,6 +79,7 @@ CONTEXT = {   # what a section needs around a field so that the field is valid a
     "tfc": {"tfc": {"peak_nm": 2.0, "center_mm": [0.84, 0.35], "radius_um": [20.0, 20.0]}},
     "solver.preset": {"solver": {}},   # the file's own nx, ny, scheme, grid win over any preset
     "operating.disk_zones[]": {"operating.disk_zones": [{"wedge_deg": 10.0}, {"wedge_deg": 350.0}]},
+    **{f"solver.{k}": {"solver": {"grid": "local"}} for k in ("criterion", "ratio", "levels")},   # local mesh only
 }
 CANDIDATES = {"float": (0.37, 1.3, 0.05, 3.0, 25.0, 50.0), "int": (5, 2, 3, 1, 65), "bool": (True, False),
               "str": ("renamed",)}
@@ -111,13 +112,15 @@ def _raw(section, key):
 
 def _consumed(case):
     """What the solver gets from a case: geometry, conditions, forces, name and fly_case's arguments."""
+    from hdd_sim_ros.core.airbearing.steady import local_flight
     seen = {}
-    original = fly.solve_attitude
+    original, original_local = fly.solve_attitude, local_flight.solve_attitude_local
     fly.solve_attitude = lambda geometry, conditions, **kwargs: seen.update(kwargs)
+    local_flight.solve_attitude_local = lambda geometry, conditions, local, **kwargs: seen.update(kwargs, local=local)
     try:
         fly.fly_case(case)
     finally:
-        fly.solve_attitude = original
+        fly.solve_attitude, local_flight.solve_attitude_local = original, original_local
     return case.geometry, case.conditions, case.forces, case.name, repr(sorted(seen.items(), key=str))
 
 

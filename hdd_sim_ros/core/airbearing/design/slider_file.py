@@ -95,8 +95,8 @@ SOLVER_PRESETS = {
 """Named solver settings (``solver.preset``); keys given in the file win over the preset's."""
 DEFAULT_PRESET = "accurate"
 """The preset of a design (or CML import) that names none: accurate by default (issue 12)."""
-SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive"),
-                  "preset": tuple(SOLVER_PRESETS)}
+SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive", "local"),
+                  "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry", "pressure+geometry")}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
 
 _F, _I, _B, _S, _L, _M = "float", "int", "bool", "str", "list", "map"
@@ -136,7 +136,9 @@ SCHEMA = {s.name: s for s in (
              _f("equilibrium_tolerance", _F, minimum=0, exclusive=True),
              _f("reynolds_tolerance", _F, minimum=0, exclusive=True),
              _f("scheme", _S, choices=SOLVER_CHOICES["scheme"]), _f("grid", _S, choices=SOLVER_CHOICES["grid"]),
-             _f("preset", _S, choices=SOLVER_CHOICES["preset"])),
+             _f("preset", _S, choices=SOLVER_CHOICES["preset"]),
+             _f("criterion", _S, choices=SOLVER_CHOICES["criterion"]), _f("ratio", _F, minimum=0, exclusive=True),
+             _f("levels", _I, minimum=1)),
 )}
 """Section name -> :class:`~hdd_sim_ros.core.config.schema.Section` of the design file
 (``rails[]``: each rail; ``walls.*``: each wall profile)."""
@@ -144,7 +146,8 @@ SOLVER_KEYS = {"nx": ("nx", 1), "ny": ("ny", 1), "initial_fh_nm": ("initial_fh_m
                "initial_pitch_urad": ("initial_pitch_rad", RAD_PER_URAD),
                "initial_roll_urad": ("initial_roll_rad", RAD_PER_URAD),
                "equilibrium_tolerance": ("equilibrium_tolerance", 1), "reynolds_tolerance": ("reynolds_tolerance", 1),
-               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1)}
+               "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1),
+               "criterion": ("criterion", 1), "ratio": ("ratio", 1), "levels": ("levels", 1)}
 """YAML solver key -> (SI key in SliderCase.solver, factor)."""
 FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamaker_a_j", 1.0),
               "hamaker_b_jm6": ("hamaker_b_jm6", 1.0), "electrostatic": ("electrostatic", None),
@@ -375,6 +378,8 @@ def _case_from_dict(raw: dict, source: str = "") -> SliderCase:
     solver = {}
     if "solver" in raw:
         for k, v in _check_section(raw["solver"], "solver", "solver").items():
+            if k == "ratio" and not v < 1:   # grid: local (reference eq. 7.13)
+                raise ValueError(f"solver.ratio: must be in (0, 1), got {v}")
             si, factor = SOLVER_KEYS[k]
             solver[si] = v * factor if factor != 1 else v
     return SliderCase(geometry, conditions, forces, solver, str(raw.get("name", geometry.name)), source)
