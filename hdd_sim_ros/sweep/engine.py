@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from hdd_sim_ros.sweep.bisection import CriticalSearch, SearchOptions
 from hdd_sim_ros.sweep.probe import ProbeSpec, run_probe
 from hdd_sim_ros.sweep.store import ResultStore, probe_key
+from hdd_sim_ros.sweep.tasks import TaskRunner
 
 __all__ = ["Point", "SweepSettings", "SweepStats", "run_sweep", "DomainPool", "point_summary"]
 
@@ -129,17 +130,14 @@ def run_sweep(client, points, store: ResultStore, settings: SweepSettings, probe
     ``client``: a ``distributed.Client``; ``probe``: the task function, ``ProbeSpec -> record``
     (:func:`~.probe.run_probe`; tests pass a stand-in with a known threshold).
     """
-    from distributed import as_completed
-
     stats = SweepStats()
     wall0 = time.monotonic()
-    slots = max(1, sum(client.nthreads().values()))
+    runner = TaskRunner(client)
+    slots = runner.slots
     domains = DomainPool(os.getpid())
     counter = itertools.count(1)
     run_id = settings.run_id or f"crit_{os.getpid()}"
     ready = []          # (point, spec) waiting for a free worker
-    in_flight = {}      # future -> (point, spec)
-    pending = as_completed()
 
     def say(text):
         if progress is not None:
@@ -168,16 +166,14 @@ def run_sweep(client, points, store: ResultStore, settings: SweepSettings, probe
 
     def submit(point, spec):
         spec = dataclasses.replace(spec, domain_id=domains.take())
-        future = client.submit(probe, spec, key=f"probe-{spec.name}", pure=False)
-        in_flight[future] = (point, spec)
-        pending.add(future)
+        runner.submit(probe, spec, key=f"probe-{spec.name}", payload=(point, spec))
 
-    def finished(future):
-        point, spec = in_flight.pop(future)
+    def finished(done):
+        point, spec = done.payload
         domains.give(spec.domain_id)
-        try:
-            record = future.result()
-        except Exception as exc:   # the worker died or the task could not run
+        record = done.result
+        if done.error is not None:   # the worker died or the task could not run
+            exc = done.error
             record = {"key": spec.key, "scenario_hash": spec.scenario_hash, "label": spec.label,
                       "pulse_ms": spec.pulse_ms, "sign": spec.sign, "amplitude_g": spec.amplitude_g,
                       "attempt": spec.attempt, "outcome": "error", "reason": f"{type(exc).__name__}: {exc}",
@@ -202,11 +198,11 @@ def run_sweep(client, points, store: ResultStore, settings: SweepSettings, probe
 
     for point in points:
         advance(point)
-    while ready or in_flight:
-        while ready and len(in_flight) < slots:
+    while ready or len(runner):
+        while ready and runner.has_room:
             submit(*ready.pop(0))
-        say(_progress_line(points, stats, len(in_flight), slots))
-        finished(next(pending))
+        say(_progress_line(points, stats, len(runner), slots))
+        finished(runner.next_finished())
     say(_progress_line(points, stats, 0, slots))
     stats.wall_s = time.monotonic() - wall0
     return stats

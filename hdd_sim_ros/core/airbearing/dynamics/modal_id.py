@@ -39,21 +39,20 @@ class Mode:
         return self.frequency_hz * math.sqrt(max(0.0, 1.0 - self.damping_ratio**2))
 
 
-def identify_modes(y, dt_s: float, order: int = 6, rows: int | None = None) -> list[Mode]:
-    """Modes of the free response ``y`` (N, p) sampled every ``dt_s`` (module docstring).
+@dataclass(frozen=True)
+class Realization:
+    """The ERA model of a free response: ``poles`` (n,) complex continuous poles lambda
+    (1/s, conjugate pairs both present), ``shapes`` (p, n) complex output shape of each pole
+    (C psi, any scale), ``share`` (n,) each pole's fraction of the response's energy."""
 
-    Parameters
-    ----------
-    y : (N,) or (N, p) free response (after the excitation has ended), any units per column
-    dt_s : sampling interval (s)
-    order : model order n (twice the number of oscillating modes sought)
-    rows : block rows of the Hankel matrix (default N // 3)
+    poles: np.ndarray
+    shapes: np.ndarray
+    share: np.ndarray
 
-    Returns
-    -------
-    list of :class:`Mode`, oscillating ones (Im lambda > 0) sorted by frequency, then
-    real (non-oscillating) poles with frequency 0.
-    """
+
+def realize(y, dt_s: float, order: int = 6, rows: int | None = None) -> Realization:
+    """Every pole of the order-``order`` ERA model of the free response ``y`` (module
+    docstring); arguments as for :func:`identify_modes`."""
     y = np.asarray(y, float)
     if y.ndim == 1:
         y = y[:, None]
@@ -83,11 +82,35 @@ def identify_modes(y, dt_s: float, order: int = 6, rows: int | None = None) -> l
     k = np.arange(n_samples)
     energy = np.array([np.sum(np.abs(np.outer(z[i] ** k, C @ psi[:, i]) * x0[i]) ** 2) for i in range(order)])
     share = energy / np.sum(energy) if np.sum(energy) > 0 else energy
+    return Realization(lam, C @ psi, share)
+
+
+def identify_modes(y, dt_s: float, order: int = 6, rows: int | None = None) -> list[Mode]:
+    """Modes of the free response ``y`` (N, p) sampled every ``dt_s`` (module docstring).
+
+    Parameters
+    ----------
+    y : (N,) or (N, p) free response (after the excitation has ended), any units per column
+    dt_s : sampling interval (s)
+    order : model order n (twice the number of oscillating modes sought)
+    rows : block rows of the Hankel matrix (default N // 3)
+
+    Returns
+    -------
+    list of :class:`Mode`, oscillating ones (Im lambda > 0) sorted by frequency, then
+    real (non-oscillating) poles with frequency 0.
+    """
+    return modes_of(realize(y, dt_s, order, rows))
+
+
+def modes_of(model: Realization) -> list[Mode]:
+    """The :class:`Mode` list of a realization (as :func:`identify_modes` returns it)."""
+    lam, share = model.poles, model.share
     modes = []
     for i in np.argsort(np.abs(lam.imag)):
         if lam[i].imag < 0:   # the conjugate of a pole kept below
             continue
-        shape = C @ psi[:, i]
+        shape = model.shapes[:, i]
         shape = shape / shape[np.argmax(np.abs(shape))]
         w = abs(lam[i])
         pair = share[i] * (2.0 if lam[i].imag > 0 else 1.0)   # a complex pair carries two poles
@@ -97,4 +120,4 @@ def identify_modes(y, dt_s: float, order: int = 6, rows: int | None = None) -> l
     return oscillating + [m for m in modes if m.frequency_hz == 0]
 
 
-__all__ = ["Mode", "identify_modes"]
+__all__ = ["Mode", "Realization", "identify_modes", "modes_of", "realize"]

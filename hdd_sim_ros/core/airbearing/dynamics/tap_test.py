@@ -13,6 +13,12 @@ change pitch * L along the slider), ``roll`` (roll * W across it) or ``vertical`
 change at the centre); ``nodal_x_m`` is where the pitch part of the mode leaves the gap
 unchanged on the slider's centre line (the reference's nodal lines: near the trailing edge
 for the first pitch mode, near the leading edge for the second), None off the slider.
+
+With three modes sought (an order-6 model of the three coordinates) the identified poles
+and shapes also give the system's stiffness and damping matrices and each mode's modal
+mass, stiffness and damping (:mod:`.modal_stiffness`), per metre of the mode's largest gap
+change over the slider (fh, pitch * L, roll * W); ``TapResult.stiffness`` and ``damping``
+are in the load-point coordinates q = (h_lp, pitch, roll) of :class:`.SliderDynamics`.
 """
 from __future__ import annotations
 
@@ -25,7 +31,9 @@ import numpy as np
 from hdd_sim_ros.core.validate import require_positive
 from hdd_sim_ros.units import S_PER_US
 
-from hdd_sim_ros.core.airbearing.dynamics.modal_id import Mode, identify_modes
+from hdd_sim_ros.core.airbearing.dynamics.modal_id import Mode, modes_of, realize
+from hdd_sim_ros.core.airbearing.dynamics.modal_stiffness import (ModalParameters, modal_parameters,
+                                                                  physical_matrices, real_shape)
 from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics
 
 TAP_WEIGHTS = (1.0, 0.1, 0.1)
@@ -35,11 +43,14 @@ TAP_WEIGHTS = (1.0, 0.1, 0.1)
 @dataclass(frozen=True)
 class AirBearingMode:
     """An identified air-bearing mode: ``mode`` (frequency, damping, shape in (fh m,
-    pitch rad, roll rad) per unit, largest scaled component 1), ``label``, ``nodal_x_m``."""
+    pitch rad, roll rad) per unit, largest scaled component 1), ``label``, ``nodal_x_m``,
+    ``modal`` (its modal mass, stiffness, damping per metre of its largest gap change; None
+    unless three modes were sought)."""
 
     mode: Mode
     label: str
     nodal_x_m: float | None
+    modal: ModalParameters | None = None
 
 
 @dataclass(frozen=True)
@@ -55,12 +66,13 @@ class TapResult:
     modes: list
     steps: int
     wall_time_s: float
+    stiffness: np.ndarray | None = None
+    damping: np.ndarray | None = None
 
 
 def _label(shape, length_m, width_m):
     """(label, nodal_x_m) of a mode shape (fh, pitch, roll) made real by its phase."""
-    shape = np.real(shape * np.exp(-1j * np.angle(shape[np.argmax(np.abs(shape * [1, length_m, width_m]))])))
-    fh, pitch, roll = shape
+    fh, pitch, roll = real_shape(shape, (1.0, length_m, width_m))
     parts = {"vertical": abs(fh + pitch * length_m / 2), "pitch": abs(pitch) * length_m, "roll": abs(roll) * width_m}
     label = max(parts, key=parts.get)
     nodal = None
@@ -113,15 +125,26 @@ def tap_test(geometry, conditions, *, grid=(65, 65), dt_s=0.05e-6, duration_s=10
     free = t > tap_s
     scale = dyn.scale
     y = (att[free] - att[0]) / scale
+    model = realize(y, dt_s, order=2 * modes)
+    K = C = None
+    if model.poles.shape[0] == 2 * len(scale):   # one mode per coordinate: the 3-DOF system
+        T_inv = np.linalg.inv(dyn.T)
+        K, C = physical_matrices(model.poles, T_inv @ (model.shapes * scale[:, None]), dyn.M)
+    gap_per_unit = np.array([1.0, L, W])
     found = []
-    for m in identify_modes(y, dt_s, order=2 * modes):
+    for m in modes_of(model):
         if m.frequency_hz <= 0:
             continue
         shape = m.shape * scale
         shape = shape / np.max(np.abs(shape / scale))
         label, nodal = _label(shape, L, W)
-        found.append(AirBearingMode(Mode(m.frequency_hz, m.damping_ratio, shape, m.share), label, nodal))
-    return TapResult(t, att, gap, att[0].copy(), float(tap_s), found, steps, time.perf_counter() - t0)
+        modal = None
+        if K is not None:
+            phi = real_shape(shape, gap_per_unit)
+            phi = T_inv @ (phi / np.max(np.abs(phi * gap_per_unit)))
+            modal = modal_parameters(phi, dyn.M, K, C)
+        found.append(AirBearingMode(Mode(m.frequency_hz, m.damping_ratio, shape, m.share), label, nodal, modal))
+    return TapResult(t, att, gap, att[0].copy(), float(tap_s), found, steps, time.perf_counter() - t0, K, C)
 
 
 __all__ = ["AirBearingMode", "TapResult", "tap_test", "TAP_WEIGHTS"]
