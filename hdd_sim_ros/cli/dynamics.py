@@ -9,7 +9,8 @@ the film is the homogenized one of the moving disk (reference eq. 5.12, section 
 
 The slider flies at its steady attitude on a uniform grid, a short pulse of force and
 moments taps it, and the free response gives the air-bearing modes (natural frequency,
-damping ratio, pitch/roll/vertical, nodal line): reference section 6.3. See
+damping ratio, pitch/roll/vertical, nodal line; with three modes, each mode's modal stiffness
+per metre of its largest gap change): reference section 6.3. See
 hdd_sim_ros/core/airbearing/dynamics/tap_test.py.
 """
 import json
@@ -54,12 +55,17 @@ def summary(result, grid, dt_s, pattern=None):
     def shape(m):
         fh, pitch, roll = np.real(m.mode.shape)
         return {"fh_nm": fh / M_PER_NM, "pitch_urad": pitch / RAD_PER_URAD, "roll_urad": roll / RAD_PER_URAD}
+    def modal(m):
+        if m.modal is None:
+            return {}
+        return {"modal_mass_kg": m.modal.mass_kg, "modal_stiffness_n_m": m.modal.stiffness_n_m,
+                "modal_damping_n_s_m": m.modal.damping_n_s_m}
     fh, pitch, roll = result.steady
     return {
         "steady": {"fh_nm": fh / M_PER_NM, "pitch_urad": pitch / RAD_PER_URAD, "roll_urad": roll / RAD_PER_URAD},
         "modes": [{"frequency_khz": m.mode.frequency_hz / HZ_PER_KHZ, "damping_ratio": m.mode.damping_ratio,
                    "label": m.label, "nodal_x_mm": None if m.nodal_x_m is None else m.nodal_x_m / M_PER_MM,
-                   "share": m.mode.share, "shape": shape(m)} for m in result.modes],
+                   "share": m.mode.share, "shape": shape(m), **modal(m)} for m in result.modes],
         "min_gap_nm": float(np.min(result.min_gap_m)) / M_PER_NM,
         "grid": {"nx": int(grid), "ny": int(grid)},
         "dt_us": dt_s / S_PER_US,
@@ -97,11 +103,12 @@ def main(args):
         print(f"disk pattern: islands {b['height_nm']:g} nm high, {b['island_diameter_nm']:g} nm across, pitch "
               f"{b['pitch_nm']:g} nm (recess ratio {b['recess_ratio']:.3f}, {b['method']})")
     print(f"steady: FH {s['fh_nm']:.3f} nm   pitch {s['pitch_urad']:.2f} urad   roll {s['roll_urad']:.3f} urad")
-    print(f"{'mode':>4} {'f [kHz]':>9} {'damping':>8}  {'kind':8} {'nodal x [mm]':>12}  share")
+    print(f"{'mode':>4} {'f [kHz]':>9} {'damping':>8}  {'kind':8} {'nodal x [mm]':>12}  share  {'k [N/m]':>10}")
     for k, m in enumerate(out["modes"], 1):
         nodal = "-" if m["nodal_x_mm"] is None else f"{m['nodal_x_mm']:.3f}"
+        stiff = f"{m['modal_stiffness_n_m']:10.4g}" if "modal_stiffness_n_m" in m else f"{'-':>10}"
         print(f"{k:>4} {m['frequency_khz']:9.1f} {m['damping_ratio']:8.4f}  {m['label']:8} {nodal:>12}  "
-              f"{m['share']:.3f}")
+              f"{m['share']:.3f}  {stiff}")
     print(f"minimum gap during the run {out['min_gap_nm']:.3f} nm; {out['steps']} steps of {out['dt_us']:g} us "
           f"on {args.grid} x {args.grid} in {out['wall_time_s']:.1f} s")
     for path in out.get("plots", []):

@@ -9,11 +9,13 @@ from hdd_sim_ros.cli import modes
 from hdd_sim_ros.cli import opshock
 from hdd_sim_ros.cli import play
 from hdd_sim_ros.cli import run
+from hdd_sim_ros.cli import stability
 from hdd_sim_ros.cli import steady
 from hdd_sim_ros.cli import transition
 
 VERBS = {"run": run, "analyze": analyze, "play": play, "steady": steady, "dynamics": dynamics, "opshock": opshock,
-         "modes": modes, "critical": critical, "transition": transition}
+         "modes": modes, "critical": critical, "transition": transition,
+         "stability": stability}
 
 
 def main(argv=None):

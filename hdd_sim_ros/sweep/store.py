@@ -2,7 +2,8 @@
 
 A line is a JSON object with at least ``key``, ``scenario_hash``, ``pulse_ms``, ``sign``,
 ``amplitude_g`` and ``outcome`` (``fail``: the interface failed; ``pass``: it survived;
-``error``: the run itself crashed, neither). Each line is appended, flushed and fsync'ed as
+``error``: the run itself crashed, neither; ``ok``: a task that is not a pass/fail probe, such as a
+stability map's design, finished). Each line is appended, flushed and fsync'ed as
 soon as its probe finishes, so a sweep killed at any moment leaves every finished probe on
 disk (a line cut short by the kill is skipped on reading). Rerunning the same sweep looks
 every probe up by its key first and runs only those the store does not hold; ``error``
@@ -20,7 +21,7 @@ from pathlib import Path
 
 __all__ = ["ResultStore", "scenario_hash", "probe_key", "OUTCOMES"]
 
-OUTCOMES = ("pass", "fail", "error")
+OUTCOMES = ("pass", "fail", "ok", "error")
 
 
 def scenario_hash(scenario: dict, leave_out=()) -> str:
@@ -57,7 +58,7 @@ class ResultStore:
                 self._remember(record)
 
     def _remember(self, record: dict) -> None:
-        if record.get("outcome") in ("pass", "fail"):
+        if record.get("outcome") in ("pass", "fail", "ok"):
             self._results[record["key"]] = record
         else:
             self.errors.append(record)
@@ -66,7 +67,7 @@ class ResultStore:
         return len(self._results)
 
     def get(self, key: str) -> dict | None:
-        """The stored pass/fail record of ``key``, or None."""
+        """The stored pass/fail/ok record of ``key``, or None."""
         return self._results.get(key)
 
     def put(self, record: dict) -> None:
