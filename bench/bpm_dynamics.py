@@ -2,15 +2,25 @@
 """Benchmark: a dynamic step of the slider over bit-patterned media against a smooth disk.
 
     PYTHONPATH=. .venv/bin/python bench/bpm_dynamics.py [--grid 65] [--steps 40] [--dt-us 0.1]
-        [--pattern 2/18/25]
+        [--pattern 2/18/25] [--map-grid 33] [--map-workers 2] [--skip-steps | --skip-map]
 
 Times ``SliderDynamics.step`` on the femto design (N x N uniform, scheme tvd) after a
 small tap, per step, for the smooth disk, a uniform pattern (complete and taylor tables:
 the same film cost) and a two-zone disk (zones move: the face coefficients are rebuilt at
 every step's time). Target (issue 13): the uniform pattern within 1.5x of smooth.
+
+Then the wall time of a 9-design stability map (``hdd-sim stability``: pattern heights 1, 2,
+3 nm x recess ratios 0.25, 0.5, 0.75, pitch 25 nm, taylor, the map's default tap test on
+``--map-grid``) on a local dask cluster of ``--map-workers``, with its table; the map's
+folder (``--map-out``, default a temporary one) keeps stability.json and stability_map.png.
 """
 import argparse
+import contextlib
+import io
+import json
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -32,13 +42,49 @@ def per_step(over, grid, steps, dt_s):
     return (time.perf_counter() - t0) / steps, (time.process_time() - c0) / steps
 
 
+def stability_map(grid, workers, out):
+    """(wall s, the map's JSON) of the 9-design map (module docstring)."""
+    from hdd_sim_ros.cli.main import main as hdd_sim
+    argv = ["stability", str(ROOT / "config/sliders/femto_multidepth.yaml"), "--pattern-height-nm", "1", "2", "3",
+            "--recess-ratio", "0.25", "0.5", "0.75", "--grid", str(grid), "--workers", str(workers), "--out", out,
+            "--json"]
+    stdout = io.StringIO()
+    t0 = time.perf_counter()
+    with contextlib.redirect_stdout(stdout):
+        code = hdd_sim(argv)
+    wall = time.perf_counter() - t0
+    if code not in (0, 1):
+        raise SystemExit(f"hdd-sim stability failed (exit {code})")
+    return wall, json.loads(stdout.getvalue())
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--grid", type=int, default=65)
     parser.add_argument("--steps", type=int, default=40)
     parser.add_argument("--dt-us", type=float, default=0.1)
     parser.add_argument("--pattern", default="2/18/25", help="H/D/P in nm")
+    parser.add_argument("--map-grid", type=int, default=33)
+    parser.add_argument("--map-workers", type=int, default=2)
+    parser.add_argument("--map-out", default=None, help="the map's folder (default: a temporary one)")
+    skip = parser.add_mutually_exclusive_group()
+    skip.add_argument("--skip-steps", action="store_true", help="only the stability map")
+    skip.add_argument("--skip-map", action="store_true", help="only the time per step")
     args = parser.parse_args()
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores", flush=True)
+    if not args.skip_steps:
+        step_times(args)
+    if not args.skip_map:
+        from hdd_sim_ros.cli.stability import table_lines
+        with tempfile.TemporaryDirectory() as tmp:
+            wall, out = stability_map(args.map_grid, args.map_workers, args.map_out or tmp)
+        print(f"stability map, 9 designs on {args.map_grid} x {args.map_grid}, {out['workers']} workers: "
+              f"{wall:.1f} s wall ({out['designs_run']} run, {out['designs_from_store']} from the store)")
+        print("\n".join(table_lines(out["designs"])))
+    print(f"load average {os.getloadavg()[0]:.2f} at the end", flush=True)
+
+
+def step_times(args):
     h, d, p = (float(v) for v in args.pattern.split("/"))
     pattern = {"height_nm": h, "island_diameter_nm": d, "pitch_nm": p}
     cases = {"smooth": {}, "pattern (complete)": {"operating.disk_pattern": pattern},
