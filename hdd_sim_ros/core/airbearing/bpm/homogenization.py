@@ -271,33 +271,52 @@ class EffectiveGap:
         m = h + self._shift
         lnh = np.log(h)
         ra, rt = CubicSpline(lnh, at[:, 0] / m**3), CubicSpline(lnh, at[:, 1] / m)
-        # dense samples of the splines and their log-derivatives: np.interp is ~10x faster
-        # than evaluating the splines on the solver's sub-point arrays (linear-interpolation
-        # error ~1e-7 of these smooth ratios)
+        # dense samples of the splines and their log-derivatives, linearly interpolated on
+        # the uniform grid in log h (index by arithmetic, no search: ~10x faster than the
+        # splines on the solver's sub-point arrays; linear-interpolation error ~1e-7 of these
+        # smooth ratios)
         self._x = np.linspace(lnh[0], lnh[-1], DENSE_POINTS)
         self._tables = (ra(self._x), ra(self._x, 1), rt(self._x), rt(self._x, 1))
+        self._values = tuple(np.ascontiguousarray(v[:-1]) for v in self._tables)
+        self._slopes = tuple(np.diff(v) for v in self._tables)   # per unit of the index
+        self._inv_dx = (DENSE_POINTS - 1) / (self._x[-1] - self._x[0])
+
+    def _interpolate(self, lnh):
+        """(ra, dra/dlnh, rt, drt/dlnh) at ``lnh``, linear in the dense tables: the end values
+        outside them for the ratios, 0 for their derivatives (np.interp's, to round-off)."""
+        s = (lnh - self._x[0]) * self._inv_dx
+        inside = (s >= 0.0) & (s <= DENSE_POINTS - 1)
+        np.clip(s, 0.0, DENSE_POINTS - 1, out=s)
+        j = np.minimum(s.astype(np.intp), DENSE_POINTS - 2)
+        w = s - j
+        ra, dra, rt, drt = (v.take(j) + w * d.take(j) for v, d in zip(self._values, self._slopes))
+        return ra, dra * inside, rt, drt * inside
 
     def __call__(self, h_m):
         """(a, t, da/dh, dt/dh) at gaps ``h_m`` (array, m, to the island tops)."""
         h = np.asarray(h_m, float)
         if self.smooth:
             return h * h * h, h.copy(), 3.0 * h * h, np.ones_like(h)
+        shape = h.shape
+        h = h.ravel()   # 1-D: the far points' indices below are one array, not one per axis
         lnh = np.log(h)
-        x, (RA, DRA, RT, DRT) = self._x, self._tables
-        ra, rt = np.interp(lnh, x, RA), np.interp(lnh, x, RT)
-        dra = np.interp(lnh, x, DRA, left=0.0, right=0.0) / h   # d(ratio)/dh = d(ratio)/dlnh / h
-        drt = np.interp(lnh, x, DRT, left=0.0, right=0.0) / h
+        x, RA, RT = self._x, self._tables[0], self._tables[2]
+        ra, dra, rt, drt = self._interpolate(lnh)
+        dra /= h   # d(ratio)/dh = d(ratio)/dlnh / h
+        drt /= h
         # above the table the ratios tend to 1 as (h_end / h)^2
-        far = lnh > x[-1]
-        if np.any(far):
+        far = np.flatnonzero(lnh > x[-1])
+        if far.size:
             q = np.exp(2.0 * (x[-1] - lnh[far]))
             ra_end, rt_end = RA[-1], RT[-1]
+            hf = h[far]
             ra[far], rt[far] = 1.0 + (ra_end - 1.0) * q, 1.0 + (rt_end - 1.0) * q
-            dra[far] = -2.0 * (ra_end - 1.0) * q / h[far]
-            drt[far] = -2.0 * (rt_end - 1.0) * q / h[far]
+            dra[far] = -2.0 * (ra_end - 1.0) * q / hf
+            drt[far] = -2.0 * (rt_end - 1.0) * q / hf
         m = h + self._shift
-        m3 = m**3
-        return ra * m3, rt * m, 3 * m * m * ra + m3 * dra, rt + m * drt
+        m2 = m * m
+        m3 = m2 * m
+        return tuple(v.reshape(shape) for v in (ra * m3, rt * m, 3.0 * m2 * ra + m3 * dra, rt + m * drt))
 
     def coefficients(self, h_m, x_m=None, y_m=None, t_s=None):
         """:meth:`__call__` (a uniform pattern does not depend on place or time)."""
