@@ -5,9 +5,13 @@ Three zoned disks, each a data zone followed by a servo zone, repeating:
 * "different": data and servo patterns of the same height, different recess ratios
   (6.2.1: they fly at different clearances), servo wedge ``--servo-deg``;
 * "shorter": the same patterns with a servo wedge ten times shorter (Fig. 6.5);
-* "same": a servo pattern of another height whose recess ratio is chosen (secant on the
-  island diameter, steady flights) to give the data pattern's steady minimum clearance
-  (6.2.2, Fig. 6.7).
+* "same": a servo pattern of another height whose island diameter is chosen (Brent's root
+  on the steady minimum clearance, to 1e-3 nm) to give the data pattern's steady minimum
+  clearance (6.2.2, Fig. 6.7);
+* "same_film": the same height with the diameter that gives the data pattern's effective
+  H^3 a(h) at the data's steady minimum clearance: the film under the trailing pad matched
+  locally rather than the whole flight (what the trailing pad sees when it crosses a
+  boundary).
 
 Prints the steady clearances and each run's peak-to-peak clearance, pitch and roll after
 the slider first meets the servo zone; writes ``OUT/<case>/transition.png`` and
@@ -49,16 +53,33 @@ def steady_clearance_nm(grid, pattern):
     return r.min_gap_m * 1e9
 
 
-def same_clearance_partner(grid, target_nm, height_nm, d0, d1, tol_nm=2e-3):
-    """Island diameter of a pattern of ``height_nm`` with steady clearance ``target_nm``."""
-    f0 = steady_clearance_nm(grid, {"height_nm": height_nm, "island_diameter_nm": d0, "pitch_nm": PITCH_NM}) - target_nm
-    f1 = steady_clearance_nm(grid, {"height_nm": height_nm, "island_diameter_nm": d1, "pitch_nm": PITCH_NM}) - target_nm
-    for _ in range(8):
-        if abs(f1) < tol_nm:
-            break
-        d0, d1, f0 = d1, min(PITCH_NM, max(1.0, d1 - f1 * (d1 - d0) / (f1 - f0))), f1
-        f1 = steady_clearance_nm(grid, {"height_nm": height_nm, "island_diameter_nm": d1, "pitch_nm": PITCH_NM}) - target_nm
-    return d1, f1 + target_nm
+def same_clearance_partner(grid, target_nm, height_nm, d_lo, d_hi, tol_nm=1e-3):
+    """Island diameter of a pattern of ``height_nm`` whose steady minimum clearance is
+    ``target_nm`` within ``tol_nm``: Brent's root of clearance(d) - target on [d_lo, d_hi]."""
+    from scipy.optimize import brentq
+
+    def miss(d):
+        return steady_clearance_nm(grid, {"height_nm": height_nm, "island_diameter_nm": d, "pitch_nm": PITCH_NM}) - target_nm
+    d = brentq(miss, d_lo, d_hi, xtol=1e-4, rtol=1e-12)
+    c = miss(d) + target_nm
+    if abs(c - target_nm) > tol_nm:
+        raise SystemExit(f"same-clearance partner: {c:.4f} nm, not within {tol_nm} nm of {target_nm:.4f} nm")
+    return d, c
+
+
+def same_film_partner(gap_nm, data, height_nm, d_lo, d_hi):
+    """Island diameter of a pattern of ``height_nm`` with the data pattern's effective H^3
+    (a, the Poiseuille coefficient) at the gap ``gap_nm``: the film under the trailing pad
+    matched locally instead of the whole flight (cell problems only, no flights)."""
+    from scipy.optimize import brentq
+
+    from hdd_sim_ros.core.airbearing.bpm.homogenization import BitPattern, EffectiveGap
+    h = [gap_nm * 1e-9]
+    target = EffectiveGap(BitPattern(data["height_nm"] * 1e-9, data["island_diameter_nm"] * 1e-9, PITCH_NM * 1e-9))(h)[0][0]
+
+    def miss(d):
+        return EffectiveGap(BitPattern(height_nm * 1e-9, d * 1e-9, PITCH_NM * 1e-9))(h)[0][0] / target - 1.0
+    return brentq(miss, d_lo, d_hi, xtol=1e-6)
 
 
 def run(grid, dt_us, duration_us, zones, plots):
@@ -96,16 +117,22 @@ def main():
     c_servo = steady_clearance_nm(args.grid, servo)
     print(f"steady min clearance: data (recess 0.75) {c_data:.3f} nm, servo (recess 0.50) {c_servo:.3f} nm", flush=True)
     h2 = 1.5 * args.height_nm
-    d_same, c_same = same_clearance_partner(args.grid, c_data, h2, diameter(0.5), diameter(0.45))
+    d_same, c_same = same_clearance_partner(args.grid, c_data, h2, diameter(0.6), diameter(0.3))
     same = {"height_nm": h2, "island_diameter_nm": d_same, "pitch_nm": PITCH_NM}
-    print(f"same-clearance servo: h_p {h2:g} nm, d {d_same:.3f} nm (recess "
-          f"{1 - math.pi * d_same**2 / (4 * PITCH_NM**2):.3f}): {c_same:.3f} nm", flush=True)
+    print(f"same-clearance servo: h_p {h2:g} nm, d {d_same:.4f} nm (recess "
+          f"{1 - math.pi * d_same**2 / (4 * PITCH_NM**2):.4f}): {c_same:.4f} nm", flush=True)
+    d_film = same_film_partner(c_data, data, h2, diameter(0.7), diameter(0.3))
+    film = {"height_nm": h2, "island_diameter_nm": d_film, "pitch_nm": PITCH_NM}
+    c_film = steady_clearance_nm(args.grid, film)
+    print(f"same-film servo (a(h) of the data pattern at {c_data:.3f} nm): h_p {h2:g} nm, d {d_film:.4f} nm (recess "
+          f"{1 - math.pi * d_film**2 / (4 * PITCH_NM**2):.4f}): {c_film:.4f} nm", flush=True)
     out = Path(args.out)
-    report = {"grid": args.grid, "dt_us": args.dt_us, "steady_nm": {"data": c_data, "servo": c_servo, "same": c_same},
-              "cases": {}}
+    report = {"grid": args.grid, "dt_us": args.dt_us,
+              "steady_nm": {"data": c_data, "servo": c_servo, "same": c_same, "same_film": c_film}, "cases": {}}
     cases = {"different": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": servo}],
              "shorter": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg / 10, "pattern": servo}],
-             "same": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": same}]}
+             "same": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": same}],
+             "same_film": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": film}]}
     for name, zones in cases.items():
         res = run(args.grid, args.dt_us, args.duration_us, zones, out / name)
         report["cases"][name] = res

@@ -53,8 +53,9 @@ def write_stability_map(records, out_dir) -> Path:
             by = [a for a, b in zip(y, bad) if b]
             if bx:
                 ax.plot(bx, by, "o", ms=11, mfc="none", mec="red")
-        if "stiffness" in label:
-            ax.axhline(0.0, color="0.6", lw=0.8)
+        values = [value(r) for r in ok if value(r) is not None]
+        if "stiffness" in label and values and min(values) <= 0:
+            ax.axhline(0.0, color="red", lw=0.8)   # below: negative stiffness
         ax.set_xlabel("recess area ratio")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
