@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Benchmark: a dynamic step of the slider over bit-patterned media against a smooth disk.
 
-    PYTHONPATH=. .venv/bin/python bench/bpm_dynamics.py [--grid 65] [--steps 40] [--dt-us 0.1]
+    PYTHONPATH=. .venv/bin/python bench/bpm_dynamics.py [--grid 65] [--steps 20] [--rounds 3] [--dt-us 0.1]
         [--pattern 2/18/25] [--map-grid 33] [--map-workers 2] [--skip-steps | --skip-map]
 
 Times ``SliderDynamics.step`` on the femto design (N x N uniform, scheme tvd) after a
-small tap, per step, for the smooth disk, a uniform pattern (complete and taylor tables:
+small tap, per step (the least of ``--rounds`` interleaved rounds of ``--steps``), for the smooth disk, a uniform pattern (complete and taylor tables:
 the same film cost) and a two-zone disk (zones move: the face coefficients are rebuilt at
 every step's time). Target (issue 13): the uniform pattern within 1.5x of smooth.
 
@@ -31,11 +31,17 @@ from hdd_sim_ros.core.airbearing.dynamics.slider_dynamics import SliderDynamics 
 from hdd_sim_ros.core.airbearing.steady.fly import load_case  # noqa: E402
 
 
-def per_step(over, grid, steps, dt_s):
+def warmed(over, grid, dt_s):
+    """The femto's SliderDynamics over ``over``, warmed (the tap, the first LUs)."""
     case = load_case(ROOT / "config/sliders/femto_multidepth.yaml", overrides=over)
     dyn = SliderDynamics(case.geometry, case.conditions, grid=(grid, grid))
-    for _ in range(3):   # warm: the tap, the first LUs
+    for _ in range(3):
         dyn.step(dt_s, force=(2e-4, 0.0, 0.0))
+    return dyn
+
+
+def per_step(dyn, steps, dt_s):
+    """(wall s, cpu s) per step of ``steps`` steps."""
     t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(steps):
         dyn.step(dt_s)
@@ -61,7 +67,8 @@ def stability_map(grid, workers, out):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--grid", type=int, default=65)
-    parser.add_argument("--steps", type=int, default=40)
+    parser.add_argument("--steps", type=int, default=20, help="steps per round (default 20)")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds; the least time counts (default 3)")
     parser.add_argument("--dt-us", type=float, default=0.1)
     parser.add_argument("--pattern", default="2/18/25", help="H/D/P in nm")
     parser.add_argument("--map-grid", type=int, default=33)
@@ -92,10 +99,15 @@ def step_times(args):
              "zones 3 deg + 2 deg": {"operating.disk_zones": [
                  {"wedge_deg": 3.0, "pattern": pattern},
                  {"wedge_deg": 2.0, "pattern": {**pattern, "island_diameter_nm": 0.75 * d}}]}}
-    base = None
-    for name, over in cases.items():
-        wall, cpu = per_step(over, args.grid, args.steps, args.dt_us * 1e-6)
-        base = cpu if base is None else base
+    dt_s = args.dt_us * 1e-6
+    dyns = {name: warmed(over, args.grid, dt_s) for name, over in cases.items()}
+    best = {name: (float("inf"), float("inf")) for name in cases}
+    for _ in range(args.rounds):   # interleaved rounds, the least per case: the load's noise falls out
+        for name, dyn in dyns.items():
+            wall, cpu = per_step(dyn, args.steps, dt_s)
+            best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
+    base = best["smooth"][1]
+    for name, (wall, cpu) in best.items():
         print(f"{name:22s} {wall * 1e3:7.1f} ms/step wall, {cpu * 1e3:7.1f} ms/step cpu, {cpu / base:5.2f}x smooth (cpu)",
               flush=True)
 

@@ -242,6 +242,16 @@ def method_table(pattern: BitPattern, h_m, n: int = CELL_NODES) -> np.ndarray:
     return TABLE_METHODS[pattern.method](pattern, np.atleast_1d(np.asarray(h_m, float)), n)
 
 
+def _log_threshold(x_end: float) -> float:
+    """The largest float h with np.log(h) <= x_end (so that h > it is log h > x_end)."""
+    h = float(np.exp(x_end))
+    while np.log(h) > x_end:
+        h = float(np.nextafter(h, 0.0))
+    while np.log(np.nextafter(h, np.inf)) <= x_end:
+        h = float(np.nextafter(h, np.inf))
+    return h
+
+
 class EffectiveGap:
     """The homogenized gap functions of a pattern: a(h) (effective H^3, m^3) and t(h)
     (Couette gap, m) and their derivatives, from the pattern's method (:data:`METHODS`) at
@@ -280,17 +290,29 @@ class EffectiveGap:
         self._values = tuple(np.ascontiguousarray(v[:-1]) for v in self._tables)
         self._slopes = tuple(np.diff(v) for v in self._tables)   # per unit of the index
         self._inv_dx = (DENSE_POINTS - 1) / (self._x[-1] - self._x[0])
+        self._h_end = _log_threshold(self._x[-1])   # h > h_end exactly where log h > the table's end
 
-    def _interpolate(self, lnh):
-        """(ra, dra/dlnh, rt, drt/dlnh) at ``lnh``, linear in the dense tables: the end values
-        outside them for the ratios, 0 for their derivatives (np.interp's, to round-off)."""
-        s = (lnh - self._x[0]) * self._inv_dx
+    def _interpolate(self, lnh, out):
+        """``out`` (4, n) := (ra, dra/dlnh, rt, drt/dlnh) at ``lnh`` (n,) (overwritten),
+        linear in the dense tables: the end values outside them for the ratios, 0 for their
+        derivatives (np.interp's, to round-off). In place: big temporaries cost page faults."""
+        s = lnh
+        s -= self._x[0]
+        s *= self._inv_dx
         inside = (s >= 0.0) & (s <= DENSE_POINTS - 1)
         np.clip(s, 0.0, DENSE_POINTS - 1, out=s)
-        j = np.minimum(s.astype(np.intp), DENSE_POINTS - 2)
-        w = s - j
-        ra, dra, rt, drt = (v.take(j) + w * d.take(j) for v, d in zip(self._values, self._slopes))
-        return ra, dra * inside, rt, drt * inside
+        j = s.astype(np.intp)
+        np.minimum(j, DENSE_POINTS - 2, out=j)
+        s -= j                                        # the weight within the interval
+        tmp = np.empty_like(s)
+        for k, (v, d) in enumerate(zip(self._values, self._slopes)):
+            v.take(j, out=out[k])
+            d.take(j, out=tmp)
+            tmp *= s
+            out[k] += tmp
+        out[1] *= inside
+        out[3] *= inside
+        return out
 
     def __call__(self, h_m):
         """(a, t, da/dh, dt/dh) at gaps ``h_m`` (array, m, to the island tops)."""
@@ -298,25 +320,42 @@ class EffectiveGap:
         if self.smooth:
             return h * h * h, h.copy(), 3.0 * h * h, np.ones_like(h)
         shape = h.shape
-        h = h.ravel()   # 1-D: the far points' indices below are one array, not one per axis
-        lnh = np.log(h)
-        x, RA, RT = self._x, self._tables[0], self._tables[2]
-        ra, dra, rt, drt = self._interpolate(lnh)
-        dra /= h   # d(ratio)/dh = d(ratio)/dlnh / h
-        drt /= h
-        # above the table the ratios tend to 1 as (h_end / h)^2
-        far = np.flatnonzero(lnh > x[-1])
-        if far.size:
-            q = np.exp(2.0 * (x[-1] - lnh[far]))
-            ra_end, rt_end = RA[-1], RT[-1]
+        h = h.ravel()
+        r = np.empty((4, h.size))   # ra, dra/dh, rt, drt/dh; then a, da/dh, t, dt/dh in place
+        far_mask = h > self._h_end
+        if not far_mask.any():
+            self._interpolate(np.log(h), r)
+            r[1] /= h   # d(ratio)/dh = d(ratio)/dlnh / h
+            r[3] /= h
+        else:
+            # above the table the ratios tend to 1 as (h_end / h)^2 (no log, no table there:
+            # the far points are most of a slider's samples, its cavities)
+            near = np.flatnonzero(~far_mask)
+            if near.size:
+                hn = h[near]
+                values = self._interpolate(np.log(hn), np.empty((4, near.size)))
+                values[1] /= hn
+                values[3] /= hn
+                r[:, near] = values
+            far = np.flatnonzero(far_mask)
             hf = h[far]
-            ra[far], rt[far] = 1.0 + (ra_end - 1.0) * q, 1.0 + (rt_end - 1.0) * q
-            dra[far] = -2.0 * (ra_end - 1.0) * q / hf
-            drt[far] = -2.0 * (rt_end - 1.0) * q / hf
+            q = self._h_end / hf
+            q *= q
+            ea, et = self._tables[0][-1] - 1.0, self._tables[2][-1] - 1.0
+            r[0, far], r[2, far] = 1.0 + ea * q, 1.0 + et * q
+            q *= -2.0 / hf
+            r[1, far], r[3, far] = ea * q, et * q
+        ra, dra, rt, drt = r
         m = h + self._shift
-        m2 = m * m
-        m3 = m2 * m
-        return tuple(v.reshape(shape) for v in (ra * m3, rt * m, 3.0 * m2 * ra + m3 * dra, rt + m * drt))
+        m3 = m * m
+        m3 *= m
+        dra *= m3                 # m^3 dra
+        dra += ra * (3.0 * m * m)   # da = 3 m^2 ra + m^3 dra
+        ra *= m3                  # a = ra m^3
+        drt *= m                  # dt = rt + m drt
+        drt += rt
+        rt *= m                   # t = rt m
+        return ra.reshape(shape), rt.reshape(shape), dra.reshape(shape), drt.reshape(shape)
 
     def coefficients(self, h_m, x_m=None, y_m=None, t_s=None):
         """:meth:`__call__` (a uniform pattern does not depend on place or time)."""
