@@ -24,6 +24,7 @@ exit codes: 0 every design assessed (stable or not); 1 some design's solve faile
 2 bad input (nothing started); 130 interrupted.
 """
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -98,7 +99,6 @@ def check_heights(args, case, settings):
     """ValueError naming --pattern-height-nm if a height reaches the smooth disk's steady
     minimum clearance on the map's grid (a pattern only lowers it)."""
     from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
-    import dataclasses
     tallest = max(args.pattern_height_nm)
     conditions = dataclasses.replace(case.conditions, disk_pattern=None)
     forces = case.forces if case.forces is not None and case.forces.any else None

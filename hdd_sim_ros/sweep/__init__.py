@@ -15,6 +15,11 @@ only decides which runs to make, runs them as tasks and keeps their outcomes.
 5. :mod:`.report`: the table and ``critical_shock.png`` (reference Figs. 3.18/3.19).
 
 ``hdd-sim critical`` (hdd_sim_ros/cli/critical.py) is the command line of it.
+
+The same engine runs the stability maps of bit-pattern designs (reference 6.3):
+:mod:`.tasks` (tasks in flight on the cluster, at most one per worker thread: the plumbing
+both share) and :mod:`.stability_map` (a design per task, stored as it finishes; ``hdd-sim
+stability``, hdd_sim_ros/cli/stability.py).
 """
 from hdd_sim_ros.sweep.bisection import CriticalSearch, SearchOptions
 from hdd_sim_ros.sweep.engine import DomainPool, Point, SweepSettings, SweepStats, make_point, point_summary, run_sweep

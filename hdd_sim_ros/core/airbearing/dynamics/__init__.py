@@ -15,4 +15,9 @@ Modules
     Eigensystem Realization Algorithm: modes from a free response (reference 6.3).
 :mod:`.tap_test`
     Tap a flying slider and identify its air-bearing modes.
+:mod:`.modal_stiffness`
+    The 3-DOF stiffness and damping from the identified poles and shapes; each mode's modal
+    mass, stiffness and damping (reference 6.3, Figs. 6.14-6.17).
+:mod:`.stability`
+    One bit-pattern design (height, recess ratio, pitch) flown, tapped and judged stable or not.
 """
