@@ -17,7 +17,7 @@ DT = 2e-7
 """Sampling of the free response (s): ~25 samples a period of the fastest mode (~200 kHz)."""
 
 
-def _free_response(M, C, K, q0, steps=400):
+def _free_response(M, C, K, q0, steps=150):
     n = M.shape[0]
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
@@ -73,7 +73,7 @@ def test_negative_stiffness_is_seen():
     M = np.diag([1.0, 2.0, 3.0])
     K = np.diag([4e10, -1e10, 9e10])
     C = np.diag([2e3, 1e3, 3e3])
-    model = realize(_free_response(M, C, K, q0=np.array([1.0, 1e-3, 1.0]), steps=200), DT, order=6)
+    model = realize(_free_response(M, C, K, q0=np.array([1.0, 1e-3, 1.0]), steps=100), DT, order=6)
     K_id, C_id = physical_matrices(model.poles, model.shapes, M)
     assert np.allclose(K_id, K, rtol=1e-6, atol=1e-6 * 9e10)
     signs = [np.sign(modal_parameters(e, M, K_id, C_id).stiffness_n_m) for e in np.eye(3)]
