@@ -36,7 +36,9 @@ with open(plan["gid_file"], "w") as fh:   # each publisher's GID, as the graph s
         for info in node.get_publishers_info_by_topic(plan["topic"]):
             if info.node_name == name:
                 fh.write(name + " " + ".".join(f"{b:02x}" for b in bytes(info.endpoint_gid)) + "\n")
-while any(pub.get_subscription_count() < 1 for pub in pubs.values()):
+def shock_generator_listens(node):   # the recorder may match first: wait for the consumer itself
+    return any(info.node_name == "shock_generator" for info in node.get_subscriptions_info_by_topic(plan["topic"]))
+while not all(shock_generator_listens(node) for node in nodes.values()):
     time.sleep(0.05)
 time.sleep(0.5)
 for name, sec, nanosec, accel in plan["samples"]:
@@ -78,7 +80,9 @@ def run_live(tmp_path, samples, *sets, publishers=(LAB,), topic=None, namespace=
         run = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "run", SCENARIO, "--layout", "processes",
                               "--bag", tmp_path / "run", "--json", "--namespace", namespace,
                               "--set", "shock_generator.shape=live", "--set", "lockstep_clock.duration_ms=0.2",
-                              "--set", "lockstep_clock.step_timeout_s=20", *extra,
+                              "--set", "lockstep_clock.step_timeout_s=20",
+                              # the first step waits for the publisher's discovery: room for a loaded machine
+                              "--set", "shock_generator.live_timeout_s=8", *extra,
                               *(a for s in sets for a in ("--set", s))],
                              cwd=ROOT, env=env, capture_output=True, text=True, timeout=180, stdin=subprocess.DEVNULL)
     finally:
@@ -177,12 +181,12 @@ def test_dropped_burst_is_reported_and_stops_the_run_at_the_gap(tmp_path):
 
 def test_publisher_gone_stops_the_run_naming_the_input(tmp_path):
     samples = lab_samples(range(120))   # the lab stops after 119 us of the 200 needed
-    run, bag, gids = run_live(tmp_path, samples, "shock_generator.live_timeout_s=1", linger_s=0.0,
+    run, bag, gids = run_live(tmp_path, samples, "shock_generator.live_timeout_s=3", linger_s=0.0,
                               namespace=f"/live_gone_{os.getpid()}")
     assert run.returncode == 2, run.stderr[-3000:]
     out = summary(run)
     assert f"/live_gone_{os.getpid()}/accelerometer/imu" in out["reason"], out["reason"]
-    assert "no usable sample for 1 s" in out["reason"] and "no report within" not in out["reason"], out["reason"]
+    assert "no usable sample for 3 s" in out["reason"] and "no report within" not in out["reason"], out["reason"]
     assert out["steps"] == 119
     kinds = [d[1] for d in diagnostics(bag)]
     assert "publisher_gone" in kinds and kinds[-1] == "timeout", kinds

@@ -125,9 +125,14 @@ def test_dead_or_stalled_node_stops_the_run_naming_it(tmp_path, node, sig):
         assert summary["steps"] >= result["steps"] - 2
     else:   # a killed recorder loses its open split (bag/writer.py), never the closed ones
         assert summary["steps"] <= result["steps"]
-    # nothing of the step that never finished was committed to the outputs
+    # nothing of the step that never finished was committed to the outputs: with the recorder
+    # alive the bag's last /clock is the last finished step; a killed recorder's closed splits can
+    # end between a finished step's outputs and its /clock, so there the clock's count bounds them
     last_output_s = max(t[-1] for t, _ in histories(bag).values() if len(t))
-    assert last_output_s <= summary["sim_time_s"] + 1e-12
+    finished_s = summary["sim_time_s"]
+    if node == "bag_recorder" and sig == signal.SIGKILL:
+        finished_s = result["steps"] * summary["sim_time_s"] / summary["steps"]
+    assert last_output_s <= finished_s + 1e-12
 
 
 STEADY = ROOT / "config" / "scenarios" / "steady_femto.yaml"
