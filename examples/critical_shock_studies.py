@@ -22,6 +22,8 @@ Usage::
 
     .venv/bin/python examples/critical_shock_studies.py --study tfc --drive lumped
         [--pulse-ms 0.5 2] [--tolerance-g 100] [--workers 2] [--out bags/critical_studies]
+    .venv/bin/python examples/critical_shock_studies.py --study models --drive I --models I IV
+        --pulse-ms 0.2 0.5 1 2 3
 """
 from __future__ import annotations
 
@@ -56,8 +58,9 @@ def _quoted(sets):
 
 
 def study_argv(study, drive="lumped", pulses=(0.5, 2.0), tolerance_g=100.0, workers=None, out="bags/critical_studies",
-               grid=17, settle_ms=1.5):
-    """The ``hdd-sim critical`` arguments of a study (module docstring)."""
+               grid=17, settle_ms=1.5, models=tuple(name for name, _ in MODELS)):
+    """The ``hdd-sim critical`` arguments of a study (module docstring); ``models``: the models study's
+    variants (names of MODELS, the first is the base run)."""
     if study == "models" and drive == "lumped":
         raise ValueError("the models study needs the FE drive (--drive I; the lumped drive has no models I-IV)")
     common = [f"air_bearing_solver.grid={grid}"]
@@ -71,9 +74,13 @@ def study_argv(study, drive="lumped", pulses=(0.5, 2.0), tolerance_g=100.0, work
                    *(f"structural_integrator.{k}={v}" for k, v in COARSE_DRIVE.items())]
     compare = []
     if study == "models":
-        common += NO_RAMPS
-        label = "I"
-        compare = [f"{name}=--set structural_integrator.drive_model={model}" for name, model in MODELS[1:]]
+        by_name = dict(MODELS)
+        unknown = [m for m in models if m not in by_name]
+        if unknown or not models:
+            raise ValueError(f"--models {' '.join(unknown)}: expected some of {', '.join(by_name)}")
+        common += NO_RAMPS + [f"structural_integrator.drive_model={by_name[models[0]]}"]
+        label = models[0]
+        compare = [f"{name}=--set structural_integrator.drive_model={by_name[name]}" for name in models[1:]]
     elif study == "tfc":
         common += NO_RAMPS
         label = "non-TFC"
@@ -177,9 +184,14 @@ def main(argv=None):
     parser.add_argument("--grid", type=int, default=17)
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--out", default="bags/critical_studies")
+    parser.add_argument("--models", nargs="+", default=[name for name, _ in MODELS],
+                        help="the models study's variants (default: I II III IV)")
     args = parser.parse_args(argv)
-    argv = study_argv(args.study, args.drive, args.pulse_ms, args.tolerance_g, args.workers, args.out, args.grid,
-                      args.settle_ms)
+    try:
+        argv = study_argv(args.study, args.drive, args.pulse_ms, args.tolerance_g, args.workers, args.out, args.grid,
+                          args.settle_ms, tuple(args.models))
+    except ValueError as exc:
+        parser.error(str(exc))
     code = critical.main(parse_critical(argv))
     folder = Path(args.out) / args.study
     result = json.loads((folder / "critical.json").read_text())

@@ -268,6 +268,17 @@ def test_example_studies_are_valid_sweeps_of_distinct_scenarios(study, drive, la
     assert len({v[2] for v in variants}) == len(labels)
 
 
+def test_models_study_runs_the_chosen_models_and_names_an_unknown_one():
+    from hdd_sim_ros.cli import critical
+    studies = _studies()
+    variants = critical.resolve_variants(studies.parse_critical(studies.study_argv("models", "I", models=("IV", "I"))))
+    assert [v[0] for v in variants] == ["IV", "I"]
+    full = critical.resolve_variants(studies.parse_critical(studies.study_argv("models", "I")))
+    assert {v[2] for v in variants} == {full[0][2], full[3][2]}   # the same scenarios as the whole study's
+    with pytest.raises(ValueError, match="--models V"):
+        studies.study_argv("models", "I", models=("I", "V"))
+
+
 def test_study_trends_are_judged_from_the_points():
     """The trend statements on a made-up result: I above IV by a constant 200 G, both rising,
     negative above positive at 2 ms, close at 0.5 ms."""
