@@ -69,6 +69,9 @@ class ExtendedFaces:
         reconstruction point: not midway on sub-faces and edge faces)
     part : (nf,) PART_BOTH (the whole face flux), PART_DIFFUSION (D (P_a - P_b) only) or
         PART_CONVECTION (F P_face only): the two halves of a flux-matched sub-face
+    tiles : (nf,) the faces whose node-to-node segments (times their extent across) tile the
+        slider once per direction: all but the convection half of a flux-matched sub-face
+        and the coarse side of an interpolated one (the shear integral's, :meth:`LocalSetup.poiseuille_force`)
     T : (n_ext, n_u) values from the unknowns; owner : (n_ext,) unknown whose row takes
         each extended row (-1: dropped); boundary : (n_ext,) ghost nodes (P = 1)
     """
@@ -90,6 +93,7 @@ class ExtendedFaces:
     boundary: np.ndarray
     part: np.ndarray
     s_face: np.ndarray
+    tiles: np.ndarray
 
 
 P_FLOOR = 1e-6
@@ -123,13 +127,14 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
     cols_T = [np.arange(nc + ng)]
     vals_T = [np.ones(nc + ng)]
     owner = [np.arange(nc + ng)]
-    A, B, AX, SA, SB, T0, T1, PT, SF = [], [], [], [], [], [], [], [], []
+    A, B, AX, SA, SB, T0, T1, PT, SF, TL = [], [], [], [], [], [], [], [], [], []
 
-    def add(a, b, axis, sa, sb, t0, t1, part=PART_BOTH, sf=None):
+    def add(a, b, axis, sa, sb, t0, t1, part=PART_BOTH, sf=None, tiles=True):
         for lst, v in zip((A, B, AX, SA, SB, T0, T1, SF), (a, b, axis, sa, sb, t0, t1,
                                                            0.5 * (sa + sb) if sf is None else sf)):
             lst.append(np.asarray(v))
         PT.append(np.full(np.asarray(a).size, part))
+        TL.append(np.full(np.asarray(a).size, bool(tiles and part != PART_CONVECTION)))
 
     # same-level faces
     k = np.flatnonzero(mf.kind == KIND_SAME)
@@ -197,8 +202,10 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
         t_lo = np.minimum(mf.t0_m[k][kk], low[1 - axk, sib[kk]])
         t_hi = np.maximum(mf.t1_m[k][kk], mf.t1_m[k][kk] + (mf.t1_m[k][kk] - mf.t0_m[k][kk]))
         add(np.where(fl, wn, Ck), np.where(fl, Ck, wn), axk,
-            cen[axk, np.where(fl, f[kk], Ck)], cen[axk, np.where(fl, Ck, f[kk])], t_lo, t_hi, sf=mf.s_m[k][kk])
-    a, b, axis, s_a, s_b, t0, t1, part, s_face = (np.concatenate(x) for x in (A, B, AX, SA, SB, T0, T1, PT, SF))
+            cen[axk, np.where(fl, f[kk], Ck)], cen[axk, np.where(fl, Ck, f[kk])], t_lo, t_hi, sf=mf.s_m[k][kk],
+            tiles=False)
+    a, b, axis, s_a, s_b, t0, t1, part, s_face, tiles = (np.concatenate(x)
+                                                         for x in (A, B, AX, SA, SB, T0, T1, PT, SF, TL))
     n_ext = n_next
     T = sp.csr_matrix((np.concatenate(vals_T), (np.concatenate(rows_T), np.concatenate(cols_T))),
                       shape=(n_ext, nc + ng))
@@ -213,7 +220,8 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
         cell_of[nc + ng + k.size:nc + ng + 2 * k.size] = C
     aa, s_aa = _far(mesh, loc, a, axis, t0, t1, s_a, cell_of, cen, low, -1, mf, ghost, gcell)
     bb, s_bb = _far(mesh, loc, b, axis, t0, t1, s_b, cell_of, cen, low, +1, mf, ghost, gcell)
-    return ExtendedFaces(n_ext, a, b, axis, s_a, s_b, t0, t1, aa, bb, s_aa, s_bb, T, own, boundary, part, s_face)
+    return ExtendedFaces(n_ext, a, b, axis, s_a, s_b, t0, t1, aa, bb, s_aa, s_bb, T, own, boundary, part, s_face,
+                         tiles)
 
 
 def _coarse_tangential(mesh, loc, C, ax, tf, cen):
@@ -408,6 +416,7 @@ class LocalSetup:
     ext: _ExtSetup = field(default=None, repr=False)
     quadratures: tuple = field(default=None, repr=False)
     cell_samples: tuple = field(default=None, repr=False)
+    memo: dict = field(default_factory=dict, repr=False)
 
     @classmethod
     def build(cls, geometry, mesh: LocalMesh, velocity, *, ambient_pa, mean_free_path_m,
@@ -470,16 +479,7 @@ class LocalSetup:
         """Face coefficients F, G, kd (and d/d theta) of every extended face, as
         :func:`.face_coefficients.face_coefficients` forms them on the tensor grid."""
         ef, L = self.faces, self.mesh.length_m
-        nf = ef.a.size
-        g3, hc = np.empty(nf), np.empty(nf)
-        dg3, dhc = (np.empty((3, nf)), np.empty((3, nf))) if derivatives else (None, None)
-        for k, q in self.quadratures:
-            if not k.size:
-                continue
-            out = q.integrals(fh_m, pitch_rad, roll_rad, L, self.mesh.width_m, self.h_ref_m, derivatives)
-            g3[k], hc[k] = out[0], out[1]
-            if derivatives:
-                dg3[:, k], dhc[:, k] = out[2], out[3]
+        g3, hc, dg3, dhc = self.face_integrals(fh_m, pitch_rad, roll_rad, derivatives)
         across = (ef.t1 - ef.t0) / L
         dS = (ef.s_b - ef.s_a) / L
         lam = self.lambda_scale * self.u_face_m_s * across
@@ -493,6 +493,46 @@ class LocalSetup:
             dtheta = (np.where(conv, lam[None] * dhc, 0.0), np.where(diff, dg3 * across[None], 0.0),
                       (kd / 3.0)[None] * dg3 / g3[None])
         return FaceCoefficients(F, G, kd, np.zeros(0), None, dtheta)
+
+    def face_integrals(self, fh_m, pitch_rad, roll_rad, derivatives=False):
+        """(g3, hc, dg3, dhc) of every extended face: the strip integrals <1/I3> and <I2/I3> of
+        :class:`.face_integrals.FaceQuadrature` (dimensionless, each (nf,); with
+        ``derivatives`` their d/d(fh, pitch, roll), each (3, nf), else None). The last
+        attitude's are kept: the loads at an attitude follow its Reynolds solve."""
+        key = (float(fh_m), float(pitch_rad), float(roll_rad), bool(derivatives))
+        memo = self.memo.get("face_integrals")
+        if memo is not None and (memo[0] == key or (not derivatives and memo[0][:3] == key[:3])):
+            return memo[1]
+        ef, L = self.faces, self.mesh.length_m
+        nf = ef.a.size
+        g3, hc = np.empty(nf), np.empty(nf)
+        dg3, dhc = (np.empty((3, nf)), np.empty((3, nf))) if derivatives else (None, None)
+        for k, q in self.quadratures:
+            if not k.size:
+                continue
+            out = q.integrals(fh_m, pitch_rad, roll_rad, L, self.mesh.width_m, self.h_ref_m, derivatives)
+            g3[k], hc[k] = out[0], out[1]
+            if derivatives:
+                dg3[:, k], dhc[:, k] = out[2], out[3]
+        self.memo["face_integrals"] = (key, (g3, hc, dg3, dhc))
+        return g3, hc, dg3, dhc
+
+    def poiseuille_force(self, P, theta):
+        """The pressure-driven (Poiseuille) part of the ABS shear force, (Fx, Fy) in N:
+        -(1/2) int h grad p dA, summed over the node-to-node segments of the faces that tile
+        the slider (``faces.tiles``). On a segment the pressure-driven flux is constant, so
+        dp/ds ~ h^-3 and int h dp/ds ds = (p_b - p_a) int h^-2 ds / int h^-3 ds = (p_b - p_a)
+        h_ref hc, the face's own strip integrals: at a step onto a deep recess the pressure
+        drop sits on the thin-film side, which a cell-centre gap times a Green-Gauss
+        gradient (the pressure at the face taken as the mean of the two cells) does not see
+        (femto, 256 x 256 cells at a fixed attitude: +0.018 mN from cell gradients, -0.038 mN
+        here and on the tensor grid's converged family, README)."""
+        ef = self.faces
+        _g3, hc, _d, _dh = self.face_integrals(*theta)
+        Pe = ef.T @ P
+        w = np.where(ef.tiles, (Pe[ef.b] - Pe[ef.a]) * hc * (ef.t1 - ef.t0), 0.0)
+        c = -0.5 * self.ambient_pa * self.h_ref_m
+        return c * float(w[ef.axis == 0].sum()), c * float(w[ef.axis == 1].sum())
 
     def residual_and_jacobian(self, coeffs, P, storage=None, jacobian=True):
         """R(P) (n_u,) and its Jacobian (CSC) on the unknowns (steady only)."""

@@ -127,18 +127,16 @@ class LocalForceBalance:
         return out
 
     def shear_force(self, P, theta):
-        """ABS shear force (Fx, Fy) on the slider (N): Couette + Poiseuille per cell."""
+        """ABS shear force (Fx, Fy) on the slider (N): Couette per cell (centre gap) plus
+        Poiseuille from the face strip integrals (:meth:`.LocalSetup.poiseuille_force`)."""
         st = self.setup
-        nc = st.mesh.n
         h = st.cell_gap_m(*theta)
-        Pc = P[:nc]
         mu = st.viscosity_pa_s
-        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / Pc
-        gx, gy = st.cell_gradient(P)
-        pa = st.ambient_pa
-        tx = mu * self.Un / (h + slip) - 0.5 * h * pa * gx
-        ty = mu * self.Vn / (h + slip) - 0.5 * h * pa * gy
-        return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
+        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / P[:st.mesh.n]
+        px, py = st.poiseuille_force(P, theta)
+        cx = float(np.sum(mu * self.Un / (h + slip) * self.area))
+        cy = float(np.sum(mu * self.Vn / (h + slip) * self.area))
+        return cx + px, cy + py
 
 
 def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
