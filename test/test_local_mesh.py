@@ -233,3 +233,50 @@ def test_local_mesh_femto_fh_settles_with_levels():
         assert r.converged, r.message
         fh.append(r.fh_m)
     assert 0 <= fh[1] / fh[0] - 1 < 5e-3
+
+
+def test_local_shear_poiseuille_matches_the_tensor_grid_at_a_fixed_attitude():
+    """The ABS shear force's pressure-driven part -(1/2) int h dp/dx dA on the femto at a fixed
+    attitude (the graded 129 x 129 flight's: 10.60 nm, 119.1 urad, -1.80 urad). Reference: the
+    tensor grid's 129 x 129 solution integrated by parts, (1/2) int (p - p_a) dh/dx dA with
+    the gap's steps exact (the pressure at the edge node times the step): -0.0379 mN, and
+    -0.0382 mN on 513 x 513, the converged value the nodal form approaches (-0.0346 /
+    -0.0361 / -0.0371 mN on 129 / 257 / 513). The local mesh's face form on 128 x 128 cells:
+    -0.0366 mN (64 / 256 cells: -0.0350 / -0.0373), so within 5 %; the cell-gradient form
+    it replaces gave +0.024 mN (the mean-of-cells pressure at the step onto the deep
+    trailing recess at x = 0.84 mm)."""
+    from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds
+    from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid
+    from hdd_sim_ros.core.airbearing.steady.attitude import build_setup
+    from hdd_sim_ros.core.airbearing.steady.local_flight import base_mesh
+    case = load_slider(FEMTO)
+    geo, cond = case.geometry, case.conditions
+    th = (10.6016e-9, 119.128e-6, -1.7952e-6)
+    pa = cond.air.ambient_pa
+    g = make_grid(geo, 129, 129, features_x=((0.0, 1.0),), features_y=((0.0, 1.0),))
+    st = build_setup(geo, cond, g, th[0], scheme="tvd")
+    sol = solve_reynolds(st, face_coefficients(st, *th), None)
+    assert sol.converged
+    xw, xe = g.cv_bounds_x()
+    ys, yn = g.cv_bounds_y()
+    X, Y = np.meshgrid(np.r_[xw[0], xe], g.y_m)
+    h = th[0] + th[1] * (g.length_m - X) - th[2] * (Y - 0.5 * g.width_m) + \
+        np.asarray(geo.recess_m(X.ravel(), Y.ravel())).reshape(X.shape)
+    ref = 0.5 * float(np.sum((sol.P.reshape(g.ny, g.nx) - 1) * pa * np.diff(h, axis=1) * (yn - ys)[:, None]))
+    mesh = base_mesh(geo, 128, 128)
+    air = cond.air
+    ls = LocalSetup.build(geo, mesh, lambda x, y: _disk_velocity(cond, geo, x, y), ambient_pa=pa,
+                          mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
+                          slip=cond.slip, h_ref_m=th[0], scheme="tvd")
+    lsol = solve_reynolds(ls, face_coefficients(ls, *th), None)
+    assert lsol.converged
+    fx, _fy = ls.poiseuille_force(lsol.P, th)
+    assert ref < 0
+    assert abs(fx / ref - 1) < 0.05, (fx, ref)
+
+
+def _disk_velocity(cond, geo, x, y):
+    """The rotating disk's velocity under the slider (m/s), as the flights use it."""
+    from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
+    return disk_velocity(x, y, length_m=geo.length_m, width_m=geo.width_m, radius_m=cond.radius_m,
+                         omega_rad_s=cond.omega_rad_s, skew_rad=cond.skew_rad)
