@@ -527,12 +527,24 @@ class LocalSetup:
         gradient (the pressure at the face taken as the mean of the two cells) does not see
         (femto, 256 x 256 cells at a fixed attitude: +0.018 mN from cell gradients, -0.038 mN
         here and on the tensor grid's converged family, README)."""
-        ef = self.faces
         _g3, hc, _d, _dh = self.face_integrals(*theta)
+        w = self._poiseuille_weights(P)
+        return float(w[0] @ hc), float(w[1] @ hc)
+
+    def poiseuille_force_derivative(self, P, theta) -> np.ndarray:
+        """(2, 3) d(Fx, Fy)/d(fh, pitch, roll) of :meth:`poiseuille_force` at fixed P, from
+        the strip integrals' exact attitude derivatives."""
+        _g3, _hc, _dg3, dhc = self.face_integrals(*theta, derivatives=True)
+        w = self._poiseuille_weights(P)
+        return np.stack([dhc @ w[0], dhc @ w[1]])
+
+    def _poiseuille_weights(self, P):
+        """(2, nf): -(1/2) p_a h_ref (P_b - P_a) times the extent across, per tiling x face
+        (row 0) and y face (row 1): the Poiseuille force is these dotted with hc."""
+        ef = self.faces
         Pe = ef.T @ P
-        w = np.where(ef.tiles, (Pe[ef.b] - Pe[ef.a]) * hc * (ef.t1 - ef.t0), 0.0)
-        c = -0.5 * self.ambient_pa * self.h_ref_m
-        return c * float(w[ef.axis == 0].sum()), c * float(w[ef.axis == 1].sum())
+        w = np.where(ef.tiles, (Pe[ef.b] - Pe[ef.a]) * (ef.t1 - ef.t0), 0.0) * (-0.5 * self.ambient_pa * self.h_ref_m)
+        return np.stack([np.where(ef.axis == 0, w, 0.0), np.where(ef.axis == 1, w, 0.0)])
 
     def residual_and_jacobian(self, coeffs, P, storage=None, jacobian=True):
         """R(P) (n_u,) and its Jacobian (CSC) on the unknowns (steady only)."""

@@ -67,7 +67,9 @@ def sensitivities(setup, bal, theta, P, nun, coeffs=None):
 
     dR/dtheta exact (:func:`.reynolds.residual_theta_derivative`) when ``coeffs`` carry
     their attitude derivatives, else (exponential scheme) central differences of the
-    residual; the loads' direct part (interface forces, shear) by central differences.
+    residual; the loads' direct part (interface forces, shear) from the balance's
+    ``direct_derivative(P, theta)`` where it has one and returns an array (3, 3), else by
+    central differences.
     """
     steps = _theta_steps(theta, setup.sampling.grid, 1e-4)
     B = None if coeffs is None else residual_theta_derivative(setup, coeffs, P)
@@ -76,7 +78,11 @@ def sensitivities(setup, bal, theta, P, nun, coeffs=None):
     else:
         B = np.zeros((setup.pattern.n, nun))
     Dd = np.zeros((3, nun))
-    need_direct = bal.forces is not None or (bal.shear and bal.thickness > 0)
+    direct = getattr(bal, "direct_derivative", None)
+    exact = direct(P, theta) if direct is not None else None
+    need_direct = exact is None and (bal.forces is not None or (bal.shear and bal.thickness > 0))
+    if exact is not None:
+        Dd[:] = exact[:, :nun]
     for k in range(nun):
         tp, tm = theta.copy(), theta.copy()
         tp[k] += steps[k]

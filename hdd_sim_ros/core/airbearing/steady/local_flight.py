@@ -126,6 +126,26 @@ class LocalForceBalance:
             out = out + np.array([0.0, -self.thickness * fx, -self.thickness * fy])
         return out
 
+    def direct_derivative(self, P, theta):
+        """(3, 3) d(F, M_pitch, M_roll)/d(fh, pitch, roll) at fixed P (the direct part the
+        coupled Newton needs): exact for the shear moment (the Couette term's centre gap is
+        linear in the attitude, the Poiseuille term's strip integrals have exact
+        derivatives); None with interface forces (their derivative is taken by differences)."""
+        if self.forces is not None:
+            return None
+        out = np.zeros((3, 3))
+        if not (self.shear and self.thickness > 0):
+            return out
+        st, mesh = self.setup, self.setup.mesh
+        xc, yc, *_ = st.cell_samples
+        h = st.cell_gap_m(*theta)
+        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / P[:mesh.n]
+        dh = np.stack([np.ones_like(xc), mesh.length_m - xc, -(yc - 0.5 * mesh.width_m)])
+        k = -st.viscosity_pa_s / (h + slip) ** 2 * self.area
+        d = np.stack([dh @ (k * self.Un), dh @ (k * self.Vn)]) + st.poiseuille_force_derivative(P, theta)
+        out[1], out[2] = -self.thickness * d[0], -self.thickness * d[1]
+        return out
+
     def shear_force(self, P, theta):
         """ABS shear force (Fx, Fy) on the slider (N): Couette per cell (centre gap) plus
         Poiseuille from the face strip integrals (:meth:`.LocalSetup.poiseuille_force`)."""
