@@ -159,6 +159,23 @@ class LocalForceBalance:
         return cx + px, cy + py
 
 
+SEQUENCE_MIN_CELLS = 64
+"""A base mesh of at least twice this many cells per direction (and even counts) is
+cold-started on the mesh of every other base line, whose pressure and attitude then start
+the base (the tensor grid's grid sequencing): the femto's 128-cell base flown cold is
+~40 % of a one-level flight (9 of its 18 LU factorisations); not below 64 cells, where
+the femto's cold flight may fail (README)."""
+
+
+def coarse_start_mesh(base: LocalMesh):
+    """The cold-start mesh of ``base`` (a uniform base mesh): its every other line, or None
+    (:data:`SEQUENCE_MIN_CELLS`)."""
+    if min(base.nx0, base.ny0) < 2 * SEQUENCE_MIN_CELLS or base.nx0 % 2 or base.ny0 % 2 or np.any(base.level):
+        return None
+    return uniform_mesh(base.length_m, base.width_m, base.nx0 // 2, base.ny0 // 2,
+                        base.x_lines_m[::2], base.y_lines_m[::2])
+
+
 def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
     """The base mesh: nx0 x ny0 cells whose lines are stretched onto the rail edges
     (``edges_x_m``/``edges_y_m``) by the piecewise-linear stretch of :func:`.grid.graded_coords`
@@ -249,8 +266,33 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
     vel = _velocity(conditions, mesh, velocity)
     air = conditions.air
     h_ref = float(theta[0])
-    P, iters, level, setup, problem = None, 0, None, None, None
+    iters, level, setup, problem = 0, None, None, None
     tol1 = None
+
+    def fly(mesh, scheme_k, start, final):
+        """Fly ``mesh``: cold (``start`` None) or from ``start(setup) -> P``."""
+        setup = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
+                                 mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
+                                 slip=conditions.slip, h_ref_m=h_ref, scheme=scheme_k, interface=options.interface)
+        problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
+                                     conditions, tol, max_iter)
+        P0 = None if start is None else start(setup)
+        level = fly_attitude_newton(problem, theta, None) if P0 is None else \
+            fly_level(problem, theta, P0, final=final)
+        return setup, problem, level
+
+    def carried(old, level):
+        """The converged pressure of ``old`` as a start of the next mesh (None: cold)."""
+        if level is None or not level.converged:
+            return None
+        return lambda new: _carry_over(old, level.P, new.mesh, new.pattern.n)
+
+    coarse = coarse_start_mesh(mesh)
+    if coarse is not None:   # the cold start on a coarser mesh (grid sequencing)
+        setup, problem, level = fly(coarse, "power_law", None, False)
+        iters += level.iterations
+        if level.converged:
+            theta = level.theta
     for k in range(options.levels + 1):
         if k > 0:
             eps = _criteria(setup, level.P, level.theta, options.criterion)
@@ -260,21 +302,10 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
             for name, e in eps.items():   # Tol1 in base-cell units: 2^l on level l
                 flags |= e >= tol1[name] * 2.0 ** mesh.level
             mesh = refine(mesh, flags)
-        # the cold start on the base mesh with the robust power-law flux (as the graded
-        # family's adapting flight), the refined meshes with ``scheme``
-        new = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
-                               mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
-                               slip=conditions.slip, h_ref_m=h_ref, scheme=scheme if k else "power_law",
-                               interface=options.interface)
-        if k > 0:
-            P = _carry_over(setup, level.P, mesh, new.pattern.n) if level.converged else None
-        setup = new
-        problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
-                                     conditions, tol, max_iter)
-        if P is None:
-            level = fly_attitude_newton(problem, theta, None)
-        else:
-            level = fly_level(problem, theta, P, final=k == options.levels)
+        # the base mesh with the robust power-law flux (as the graded family's adapting
+        # flight), the refined meshes with ``scheme``
+        setup, problem, level = fly(mesh, scheme if k else "power_law", carried(setup, level),
+                                    k == options.levels)
         iters += level.iterations
         if level.converged:
             theta = level.theta
