@@ -32,20 +32,31 @@ the extrapolated FH. Target: <= 3 s (CML Air on this machine: ~30 s at its adapt
 ``--compare`` (issue 12 part 5): per design, nodes, time and error to the converged FH for
 the uniform family, the graded one (``accurate``, today's adaptive default) and the local
 adaptive mesh (``solver.grid: local``; ``--local`` specs ``n,levels,ratio,criterion``:
-finest level equivalent to n x n nodes). The converged FH is the graded family's Richardson
-extrapolation from ``--grids`` (``--tfc3-grids``); nodes are the unknowns of the final
-system (cells and edge ghosts for the local mesh).
-"""
-import argparse
-import cProfile
-import dataclasses
-import math
-import pstats
-import sys
-import time
-from pathlib import Path
+finest level equivalent to n x n nodes). The converged FH is the uniform family's
+Richardson extrapolation from ``--ref-grids`` (default 385 513 641; empty: the graded
+family's from ``--grids`` as before): on the femto the graded family is not in its
+asymptotic range at 129-193 (its pitch 119 urad against the uniform family's 124.2, its
+pitch moment at a fixed attitude moving toward the uniform family's, README). Nodes are
+the unknowns of the final system (cells and edge ghosts for the local mesh).
 
-import numpy as np
+BLAS runs single-threaded (``OPENBLAS_NUM_THREADS=1`` unless set): on the 2 shared cores
+the threaded level-1/2 calls of the coupled Newton's GMRES wait for a busy core (femto
+graded 129 x 129 at load 3: 2.0 s threaded, 0.53 s single).
+"""
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # before numpy (module docstring)
+
+import argparse  # noqa: E402
+import cProfile  # noqa: E402
+import dataclasses  # noqa: E402
+import math  # noqa: E402
+import pstats  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -132,7 +143,7 @@ def study(name, case, grids, repeat, options):
     return rows
 
 
-LOCAL_SPECS = {"femto_multidepth": ["257,2,0.02,pressure", "1025,4,0.02,pressure"],
+LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "513,2,0.02,pressure"],
                "tfc3 (CML)": ["257,3,0.02,pressure", "1025,5,0.02,pressure+geometry"],
                "pico_island": ["257,3,0.05,pressure", "513,4,0.05,pressure"]}
 """Default local-mesh settings of ``--compare`` per design."""
@@ -151,19 +162,26 @@ def _timed(case, repeat, **options):
     return r, float(np.median(times))
 
 
-def compare(name, case, grids, repeat, specs):
-    """Nodes, time and FH error of uniform, graded and local meshes against the graded
-    family's extrapolated FH."""
+def compare(name, case, grids, repeat, specs, ref_grids=()):
+    """Nodes, time and FH error of uniform, graded and local meshes against the uniform
+    family's extrapolated FH from ``ref_grids`` (none: the graded family's from ``grids``)."""
     from hdd_sim_ros.core.airbearing.steady.fly import solver_settings
     print(f"== {name}: uniform vs graded vs local, median of {repeat}")
     rows = []
-    graded = []
+    graded, uniform = [], {}
     for fam, opts in (("graded", FAMILIES["accurate"]), ("uniform", FAMILIES["uniform"])):
         for n in grids:
             r, t = _timed(case, repeat, grid=(n, n), scheme="tvd", grid_options=dict(opts))
             rows.append((fam, f"{n}x{n}", r, t))
             if fam == "graded":
                 graded.append(r.fh_m)
+            else:
+                uniform[n] = r.fh_m
+    for n in ref_grids:
+        if n not in uniform:
+            r, t = _timed(case, 1, grid=(n, n), scheme="tvd", grid_options=dict(FAMILIES["uniform"]))
+            rows.append(("uniform", f"{n}x{n}", r, t))
+            uniform[n] = r.fh_m
     base = solver_settings(case)
     for spec in specs:
         n, levels, ratio, crit = spec.split(",")
@@ -172,8 +190,16 @@ def compare(name, case, grids, repeat, specs):
         r, t = _timed(local, repeat, grid=(int(n), int(n)), scheme="tvd")
         rows.append(("local", spec, r, t))
     ext, p = richardson(grids, graded)
+    if ext is not None:
+        print(f"graded family's Richardson FH {ext * 1e9:.4f} nm (order {p:.2f}, grids {grids})")
     ref = ext if ext is not None else graded[-1]
-    what = f"Richardson, order {p:.2f}" if ext is not None else f"finest graded grid ({p})"
+    what = f"graded Richardson, order {p:.2f}" if ext is not None else f"finest graded grid ({p})"
+    if ref_grids:
+        uext, up = richardson(list(ref_grids), [uniform[n] for n in ref_grids])
+        if uext is not None:
+            ref, what = uext, f"uniform Richardson from {list(ref_grids)}, order {up:.2f}"
+        else:
+            print(f"uniform Richardson from {list(ref_grids)}: {up}; falling back to the graded family")
     print(f"converged FH {ref * 1e9:.4f} nm ({what})")
     print(f"{'family':8s} {'grid':22s} {'nodes':>7s} {'time s':>7s} {'FH nm':>9s} {'error %':>8s}")
     for fam, grid, r, t in rows:
@@ -203,6 +229,8 @@ def main():
                     help="uniform vs graded vs local mesh: nodes, time, error to the converged FH")
     ap.add_argument("--island-grids", type=int, nargs="*", default=[129, 193, 257],
                     help="graded/uniform grids of the small-feature design (bench/designs/pico_island.yaml)")
+    ap.add_argument("--ref-grids", type=int, nargs="*", default=[385, 513, 641],
+                    help="uniform grids whose Richardson FH is --compare's converged FH (none: graded --grids)")
     ap.add_argument("--local", nargs="+", default=None,
                     help="local-mesh specs n,levels,ratio,criterion for --compare (default per design)")
     args = ap.parse_args()
@@ -212,7 +240,7 @@ def main():
                                   ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids),
                                   ("pico_island", load_case(slider=ISLAND), args.island_grids)):
             if grids:
-                compare(name, case, grids, args.repeat, args.local or LOCAL_SPECS[name])
+                compare(name, case, grids, args.repeat, args.local or LOCAL_SPECS[name], args.ref_grids)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
     for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),

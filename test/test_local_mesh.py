@@ -217,22 +217,28 @@ def test_level_boundaries_keep_the_converged_load_with_flux_matching():
     assert _wavy_load(m, "interpolation") / ref - 1 < -0.03
 
 
+FEMTO_CONVERGED_FH_M = 10.55e-9
+"""The femto's converged FH: Richardson extrapolation of the uniform tensor family
+(``bench/air_bearing.py --compare``, the grids' FH 10.4363 / 10.4876 / 10.5111 / 10.5228 nm on
+257 / 385 / 513 / 641: 10.566 nm from 257-513 (order 1.25), 10.548 nm from 385-641 (order
+1.72)). The graded family's 10.60 / 10.63 nm (129 / 193) are not in its asymptotic range
+(pitch 119 urad against the uniform family's 124.2; README)."""
+
+
 @pytest.mark.slow
-def test_local_mesh_femto_fh_settles_with_levels():
-    """The femto on the local mesh (pressure criterion, ratio 0.02, 64 base cells): FH rises
-    with the levels by shrinking steps, 3 and 4 levels within 0.5 % (measured 10.415 /
-    10.451 / 10.473 nm with 2 / 3 / 4 levels, 13.5k / 26k / 42k nodes). Not the graded
-    family's value: 10.60 / 10.63 nm (129 / 193), 1.5 % higher (README, air bearing:
-    unresolved)."""
+@pytest.mark.parametrize("n,levels", [(257, 1), (513, 2)])
+def test_local_mesh_femto_fh_within_half_a_percent_of_the_converged(n, levels):
+    """The femto on the local mesh with a 128-cell base (pressure criterion, ratio 0.02):
+    FH within 0.5 % of the uniform family's Richardson value (measured 10.5067 / 10.5076 nm,
+    -0.41 / -0.40 %, 23k / 35k nodes). A 64-cell base does not get there by levels alone
+    (10.395 / 10.435 / 10.460 nm with 2 / 3 / 4 levels): its unflagged cells keep the base
+    mesh's error."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
-    fh = []
-    for n, levels in ((513, 3), (1025, 4)):
-        case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
-                                   "solver.levels": levels, "solver.ratio": 0.02})
-        r = fly_case(case)
-        assert r.converged, r.message
-        fh.append(r.fh_m)
-    assert 0 <= fh[1] / fh[0] - 1 < 5e-3
+    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
+                               "solver.levels": levels, "solver.ratio": 0.02})
+    r = fly_case(case)
+    assert r.converged, r.message
+    assert abs(r.fh_m / FEMTO_CONVERGED_FH_M - 1) < 5e-3, r.fh_m
 
 
 def test_local_shear_poiseuille_matches_the_tensor_grid_at_a_fixed_attitude():
