@@ -241,7 +241,7 @@ def test_local_mesh_femto_fh_within_half_a_percent_of_the_converged(n, levels):
     assert abs(r.fh_m / FEMTO_CONVERGED_FH_M - 1) < 5e-3, r.fh_m
 
 
-def test_local_shear_poiseuille_matches_the_tensor_grid_at_a_fixed_attitude():
+def test_local_shear_and_pitch_moment_match_the_tensor_grid_at_a_fixed_attitude():
     """The ABS shear force's pressure-driven part -(1/2) int h dp/dx dA on the femto at a fixed
     attitude (the graded 129 x 129 flight's: 10.60 nm, 119.1 urad, -1.80 urad). Reference: the
     tensor grid's 129 x 129 solution integrated by parts, (1/2) int (p - p_a) dh/dx dA with
@@ -250,7 +250,8 @@ def test_local_shear_poiseuille_matches_the_tensor_grid_at_a_fixed_attitude():
     -0.0361 / -0.0371 mN on 129 / 257 / 513). The local mesh's face form on 128 x 128 cells:
     -0.0366 mN (64 / 256 cells: -0.0350 / -0.0373), so within 5 %; the cell-gradient form
     it replaces gave +0.024 mN (the mean-of-cells pressure at the step onto the deep
-    trailing recess at x = 0.84 mm)."""
+    trailing recess at x = 0.84 mm). And the pitch moment, shear moment included, within
+    0.2 % of load x length of the tensor grid's (measured figures below)."""
     from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds
     from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid
     from hdd_sim_ros.core.airbearing.steady.attitude import build_setup
@@ -279,6 +280,17 @@ def test_local_shear_poiseuille_matches_the_tensor_grid_at_a_fixed_attitude():
     fx, _fy = ls.poiseuille_force(lsol.P, th)
     assert ref < 0
     assert abs(fx / ref - 1) < 0.05, (fx, ref)
+    # the pitch moment about the load point, shear moment included, agrees with the tensor
+    # grid's: measured 0.2221 / 0.2222 uN m on 128 cells / 129 nodes (0.2336 / 0.2255 on 256 /
+    # 257), within 0.2 % of load x length (19 uN m); the graded 129 x 129 grid balances
+    # 0 there (its own attitude), 1.2 % of load x length off (README)
+    from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance
+    from hdd_sim_ros.core.airbearing.steady.local_flight import LocalForceBalance
+    forces = case.forces if case.forces is not None and case.forces.any else None
+    m_t = ForceBalance(st, cond, geo, forces, True, None).loads(sol.P, th)
+    m_l = LocalForceBalance(ls, cond, geo, forces, True, lambda x, y: _disk_velocity(cond, geo, x, y)).loads(lsol.P, th)
+    fl = m_t[0] * geo.length_m
+    assert abs(m_l[1] - m_t[1]) < 2e-3 * fl, (m_l[1], m_t[1], fl)
 
 
 def _disk_velocity(cond, geo, x, y):
