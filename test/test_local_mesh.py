@@ -229,8 +229,8 @@ FEMTO_CONVERGED_FH_M = 10.55e-9
 @pytest.mark.parametrize("n,levels", [(257, 1), (513, 2)])
 def test_local_mesh_femto_fh_within_half_a_percent_of_the_converged(n, levels):
     """The femto on the local mesh with a 128-cell base (pressure criterion, ratio 0.02):
-    FH within 0.5 % of the uniform family's Richardson value (measured 10.5067 / 10.5076 nm,
-    -0.41 / -0.40 %, 23k / 35k nodes). A 64-cell base does not get there by levels alone
+    FH within 0.5 % of the uniform family's Richardson value (measured 10.5286 / 10.5217 nm,
+    -0.18 / -0.25 %, 27k / 51k nodes). A 64-cell base does not get there by levels alone
     (10.395 / 10.435 / 10.460 nm with 2 / 3 / 4 levels): its unflagged cells keep the base
     mesh's error."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case

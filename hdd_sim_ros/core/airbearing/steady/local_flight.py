@@ -25,10 +25,11 @@ solve as on the tensor grid (``factor_solve``: measured 5-15 % of a flight, see 
 so no multigrid). Loads integrate the cell pressures (midpoint rule); the shear moment's
 Couette part uses the cell-centre gap, its Poiseuille part the faces' strip integrals
 (:meth:`.local_assembly.LocalSetup.poiseuille_force`). A base of >= 2 x
-:data:`SEQUENCE_MIN_CELLS` cells is cold-started on its every other line. The base must be
-fine enough: cells below Tol1 keep its error (femto, ratio 0.02: 64 base cells and 2 / 3 / 4
-levels 10.395 / 10.435 / 10.460 nm; 128 base cells and 1 / 2 levels 10.507 / 10.508 nm, the
-uniform family's Richardson value 10.548 nm; README). Not supported here: bit-patterned disks, 1-D
+:data:`SEQUENCE_MIN_CELLS` cells is cold-started on its every other line, which also flags
+the first refinement. The base must be fine enough: cells below Tol1 keep its error (femto,
+ratio 0.02: 64 base cells and 2 / 3 / 4 levels 10.395 / 10.435 / 10.460 nm; 128 base cells
+and 1 / 2 levels 10.529 / 10.522 nm, the uniform family's Richardson value 10.548 nm;
+README). Not supported here: bit-patterned disks, 1-D
 sliders and the time-dependent film (those keep the tensor grid).
 """
 from __future__ import annotations
@@ -166,10 +167,13 @@ class LocalForceBalance:
 
 SEQUENCE_MIN_CELLS = 64
 """A base mesh of at least twice this many cells per direction (and even counts) is
-cold-started on the mesh of every other base line, whose pressure and attitude then start
-the base (the tensor grid's grid sequencing): the femto's 128-cell base flown cold is
-~40 % of a one-level flight (9 of its 18 LU factorisations); not below 64 cells, where
-the femto's cold flight may fail (README)."""
+cold-started on the mesh of every other base line (the tensor grid's grid sequencing), and
+that solution flags the base's cells for the first refinement (Tol1 set on it; as the
+graded family's coarse flight picks its grading) and starts the refined mesh: the base
+itself is not flown. Femto 257 x 257, 1 level, ratio 0.02 (128-cell base): flying the base
+cold 2.0 s, FH 10.5067 nm (23k nodes); from the 64-cell start 1.5 s, same FH; flags from the
+start 1.3 s, 10.5286 nm (27k nodes: its lower max eps flags more). Not below 64 cells,
+where the femto's cold flight may fail (README)."""
 
 
 def coarse_start_mesh(base: LocalMesh):
@@ -217,6 +221,15 @@ def _carry_over(old: LocalSetup, P, new: LocalMesh, n_u_new: int):
     out = np.ones(n_u_new)
     out[:new.n] = P[c] + gx[c] * (xc - ox[c]) + gy[c] * (yc - oy[c])
     return np.maximum(out, 0.05)
+
+
+def _on_cells(source: LocalMesh, target: LocalMesh):
+    """(target.n,) the cell of ``source`` holding each target cell's centre (identity when
+    they are one mesh)."""
+    if source is target:
+        return np.arange(target.n)
+    loc = Locator(source)
+    return loc.find(*loc.units_of(*target.centres_m()))
 
 
 def _criteria(setup: LocalSetup, P, theta, criterion):
@@ -299,13 +312,16 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
         if level.converged:
             theta = level.theta
     for k in range(options.levels + 1):
+        if k == 0 and coarse is not None and level.converged:
+            continue   # the base's flags come from the cold-start mesh's solution
         if k > 0:
             eps = _criteria(setup, level.P, level.theta, options.criterion)
-            if tol1 is None:   # Tol1 = r max eps on the base mesh (eq. 7.13), then fixed
+            if tol1 is None:   # Tol1 = r max eps on the first flown mesh (eq. 7.13), then fixed
                 tol1 = {name: options.ratio * float(e.max()) for name, e in eps.items()}
             flags = np.zeros(mesh.n, bool)
+            on = _on_cells(setup.mesh, mesh)
             for name, e in eps.items():   # Tol1 in base-cell units: 2^l on level l
-                flags |= e >= tol1[name] * 2.0 ** mesh.level
+                flags |= e[on] >= tol1[name] * 2.0 ** mesh.level
             mesh = refine(mesh, flags)
         # the base mesh with the robust power-law flux (as the graded family's adapting
         # flight), the refined meshes with ``scheme``
