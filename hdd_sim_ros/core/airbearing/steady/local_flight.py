@@ -1,7 +1,8 @@
 """Steady flight on the local adaptive mesh (reference 7.2.4, Fig. 7.3).
 
 1. Fly on the uniform base mesh (the attitude Newton of :func:`.attitude.fly_attitude_newton`,
-   cold start).
+   cold start); a base of >= 128 cells per direction on its every other line instead,
+   whose solution flags the base for step 2 (:data:`SEQUENCE_MIN_CELLS`).
 2. ``levels`` times: the criterion of reference eq. 7.12 (``pressure``: the cell pressure
    gradient, ambient at the edge; ``geometry``: the gradient of ln h, as
    :func:`.grid.geometry_features`, so a step onto a shallow pad counts as much as a deep
