@@ -217,19 +217,84 @@ def test_level_boundaries_keep_the_converged_load_with_flux_matching():
     assert _wavy_load(m, "interpolation") / ref - 1 < -0.03
 
 
+FEMTO_CONVERGED_FH_M = 10.55e-9
+"""The femto's converged FH: Richardson extrapolation of the uniform tensor family
+(``bench/air_bearing.py --compare``, the grids' FH 10.4363 / 10.4876 / 10.5111 / 10.5228 nm on
+257 / 385 / 513 / 641: 10.566 nm from 257-513 (order 1.25), 10.548 nm from 385-641 (order
+1.72)). The graded family's 10.60 / 10.63 nm (129 / 193) are not in its asymptotic range
+(pitch 119 urad against the uniform family's 124.2; README)."""
+
+
 @pytest.mark.slow
-def test_local_mesh_femto_fh_settles_with_levels():
-    """The femto on the local mesh (pressure criterion, ratio 0.02, 64 base cells): FH rises
-    with the levels by shrinking steps, 3 and 4 levels within 0.5 % (measured 10.415 /
-    10.451 / 10.473 nm with 2 / 3 / 4 levels, 13.5k / 26k / 42k nodes). Not the graded
-    family's value: 10.60 / 10.63 nm (129 / 193), 1.5 % higher (README, air bearing:
-    unresolved)."""
+@pytest.mark.parametrize("n,levels", [(257, 1), (513, 2)])
+def test_local_mesh_femto_fh_within_half_a_percent_of_the_converged(n, levels):
+    """The femto on the local mesh with a 128-cell base (pressure criterion, ratio 0.02):
+    FH within 0.5 % of the uniform family's Richardson value (measured 10.5286 / 10.5217 nm,
+    -0.18 / -0.25 %, 27k / 51k nodes). A 64-cell base does not get there by levels alone
+    (10.395 / 10.435 / 10.460 nm with 2 / 3 / 4 levels): its unflagged cells keep the base
+    mesh's error."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
-    fh = []
-    for n, levels in ((513, 3), (1025, 4)):
-        case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
-                                   "solver.levels": levels, "solver.ratio": 0.02})
-        r = fly_case(case)
-        assert r.converged, r.message
-        fh.append(r.fh_m)
-    assert 0 <= fh[1] / fh[0] - 1 < 5e-3
+    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n,
+                               "solver.levels": levels, "solver.ratio": 0.02})
+    r = fly_case(case)
+    assert r.converged, r.message
+    assert abs(r.fh_m / FEMTO_CONVERGED_FH_M - 1) < 5e-3, r.fh_m
+
+
+def test_local_shear_and_pitch_moment_match_the_tensor_grid_at_a_fixed_attitude():
+    """The ABS shear force's pressure-driven part -(1/2) int h dp/dx dA on the femto at a fixed
+    attitude (the graded 129 x 129 flight's: 10.60 nm, 119.1 urad, -1.80 urad). Reference: the
+    tensor grid's 129 x 129 solution integrated by parts, (1/2) int (p - p_a) dh/dx dA with
+    the gap's steps exact (the pressure at the edge node times the step): -0.0379 mN, and
+    -0.0382 mN on 513 x 513, the converged value the nodal form approaches (-0.0346 /
+    -0.0361 / -0.0371 mN on 129 / 257 / 513). The local mesh's face form on 128 x 128 cells:
+    -0.0366 mN (64 / 256 cells: -0.0350 / -0.0373), so within 5 %; the cell-gradient form
+    it replaces gave +0.024 mN (the mean-of-cells pressure at the step onto the deep
+    trailing recess at x = 0.84 mm). And the pitch moment, shear moment included, within
+    0.2 % of load x length of the tensor grid's (measured figures below)."""
+    from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds
+    from hdd_sim_ros.core.airbearing.reynolds.grid import make_grid
+    from hdd_sim_ros.core.airbearing.steady.attitude import build_setup
+    from hdd_sim_ros.core.airbearing.steady.local_flight import base_mesh
+    case = load_slider(FEMTO)
+    geo, cond = case.geometry, case.conditions
+    th = (10.6016e-9, 119.128e-6, -1.7952e-6)
+    pa = cond.air.ambient_pa
+    g = make_grid(geo, 129, 129, features_x=((0.0, 1.0),), features_y=((0.0, 1.0),))
+    st = build_setup(geo, cond, g, th[0], scheme="tvd")
+    sol = solve_reynolds(st, face_coefficients(st, *th), None)
+    assert sol.converged
+    xw, xe = g.cv_bounds_x()
+    ys, yn = g.cv_bounds_y()
+    X, Y = np.meshgrid(np.r_[xw[0], xe], g.y_m)
+    h = th[0] + th[1] * (g.length_m - X) - th[2] * (Y - 0.5 * g.width_m) + \
+        np.asarray(geo.recess_m(X.ravel(), Y.ravel())).reshape(X.shape)
+    ref = 0.5 * float(np.sum((sol.P.reshape(g.ny, g.nx) - 1) * pa * np.diff(h, axis=1) * (yn - ys)[:, None]))
+    mesh = base_mesh(geo, 128, 128)
+    air = cond.air
+    ls = LocalSetup.build(geo, mesh, lambda x, y: _disk_velocity(cond, geo, x, y), ambient_pa=pa,
+                          mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
+                          slip=cond.slip, h_ref_m=th[0], scheme="tvd")
+    lsol = solve_reynolds(ls, face_coefficients(ls, *th), None)
+    assert lsol.converged
+    fx, _fy = ls.poiseuille_force(lsol.P, th)
+    assert ref < 0
+    assert abs(fx / ref - 1) < 0.05, (fx, ref)
+    # the pitch moment about the load point, shear moment included, agrees with the tensor
+    # grid's: measured 0.2221 / 0.2222 uN m on 128 cells / 129 nodes (0.2336 / 0.2255 on 256 /
+    # 257), within 0.2 % of load x length (19 uN m); the graded 129 x 129 grid balances
+    # 0 there (its own attitude), 1.2 % of load x length off (README)
+    from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance
+    from hdd_sim_ros.core.airbearing.steady.local_flight import LocalForceBalance
+    forces = case.forces if case.forces is not None and case.forces.any else None
+    m_t = ForceBalance(st, cond, geo, forces, True, None).loads(sol.P, th)
+    m_l = LocalForceBalance(ls, cond, geo, forces, True, lambda x, y: _disk_velocity(cond, geo, x, y)).loads(lsol.P, th)
+    fl = m_t[0] * geo.length_m
+    assert abs(m_l[1] - m_t[1]) < 2e-3 * fl, (m_l[1], m_t[1], fl)
+
+
+def _disk_velocity(cond, geo, x, y):
+    """The rotating disk's velocity under the slider (m/s), as the flights use it."""
+    from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
+    return disk_velocity(x, y, length_m=geo.length_m, width_m=geo.width_m, radius_m=cond.radius_m,
+                         omega_rad_s=cond.omega_rad_s, skew_rad=cond.skew_rad)

@@ -1,7 +1,8 @@
 """Steady flight on the local adaptive mesh (reference 7.2.4, Fig. 7.3).
 
 1. Fly on the uniform base mesh (the attitude Newton of :func:`.attitude.fly_attitude_newton`,
-   cold start).
+   cold start); a base of >= 128 cells per direction on its every other line instead,
+   whose solution flags the base for step 2 (:data:`SEQUENCE_MIN_CELLS`).
 2. ``levels`` times: the criterion of reference eq. 7.12 (``pressure``: the cell pressure
    gradient, ambient at the edge; ``geometry``: the gradient of ln h, as
    :func:`.grid.geometry_features`, so a step onto a shallow pad counts as much as a deep
@@ -17,13 +18,19 @@
    resolved gradient raises it and starves the pads (FH 9.84 nm, 10.9k nodes, 5 levels,
    ratio 0.1); with a fixed Tol1 and no 2^l, FH 10.342 / 10.335 nm at 21k / 48k nodes
    (finest 1/256, 1/384); with 2^l, 10.383 / 10.400 nm at 35k / 54k nodes (finest 1/1024,
-   1/2048), toward the graded family's 10.60 / 10.63 (129 / 193; README).
+   1/2048; 32-cell base, before the shear fix), below the converged 10.548 nm (README).
 
 The Reynolds system of a mesh is :class:`.local_assembly.LocalSetup` (the tensor grid's
 face fluxes, conservative flux matching between levels); its LU is the same sparse direct
 solve as on the tensor grid (``factor_solve``: measured 5-15 % of a flight, see the bench,
-so no multigrid). Loads integrate the cell pressures (midpoint rule); the shear moment uses
-the cells' Green-Gauss pressure gradient. Not supported here: bit-patterned disks, 1-D
+so no multigrid). Loads integrate the cell pressures (midpoint rule); the shear moment's
+Couette part uses the cell-centre gap, its Poiseuille part the faces' strip integrals
+(:meth:`.local_assembly.LocalSetup.poiseuille_force`). A base of >= 2 x
+:data:`SEQUENCE_MIN_CELLS` cells is cold-started on its every other line, which also flags
+the first refinement. The base must be fine enough: cells below Tol1 keep its error (femto,
+ratio 0.02: 64 base cells and 2 / 3 / 4 levels 10.395 / 10.435 / 10.460 nm; 128 base cells
+and 1 / 2 levels 10.529 / 10.522 nm, the uniform family's Richardson value 10.548 nm;
+README). Not supported here: bit-patterned disks, 1-D
 sliders and the time-dependent film (those keep the tensor grid).
 """
 from __future__ import annotations
@@ -126,19 +133,57 @@ class LocalForceBalance:
             out = out + np.array([0.0, -self.thickness * fx, -self.thickness * fy])
         return out
 
-    def shear_force(self, P, theta):
-        """ABS shear force (Fx, Fy) on the slider (N): Couette + Poiseuille per cell."""
-        st = self.setup
-        nc = st.mesh.n
+    def direct_derivative(self, P, theta):
+        """(3, 3) d(F, M_pitch, M_roll)/d(fh, pitch, roll) at fixed P (the direct part the
+        coupled Newton needs): exact for the shear moment (the Couette term's centre gap is
+        linear in the attitude, the Poiseuille term's strip integrals have exact
+        derivatives); None with interface forces (their derivative is taken by differences)."""
+        if self.forces is not None:
+            return None
+        out = np.zeros((3, 3))
+        if not (self.shear and self.thickness > 0):
+            return out
+        st, mesh = self.setup, self.setup.mesh
+        xc, yc, *_ = st.cell_samples
         h = st.cell_gap_m(*theta)
-        Pc = P[:nc]
+        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / P[:mesh.n]
+        dh = np.stack([np.ones_like(xc), mesh.length_m - xc, -(yc - 0.5 * mesh.width_m)])
+        k = -st.viscosity_pa_s / (h + slip) ** 2 * self.area
+        d = np.stack([dh @ (k * self.Un), dh @ (k * self.Vn)]) + st.poiseuille_force_derivative(P, theta)
+        out[1], out[2] = -self.thickness * d[0], -self.thickness * d[1]
+        return out
+
+    def shear_force(self, P, theta):
+        """ABS shear force (Fx, Fy) on the slider (N): Couette per cell (centre gap) plus
+        Poiseuille from the face strip integrals (:meth:`.LocalSetup.poiseuille_force`)."""
+        st = self.setup
+        h = st.cell_gap_m(*theta)
         mu = st.viscosity_pa_s
-        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / Pc
-        gx, gy = st.cell_gradient(P)
-        pa = st.ambient_pa
-        tx = mu * self.Un / (h + slip) - 0.5 * h * pa * gx
-        ty = mu * self.Vn / (h + slip) - 0.5 * h * pa * gy
-        return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
+        slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / P[:st.mesh.n]
+        px, py = st.poiseuille_force(P, theta)
+        cx = float(np.sum(mu * self.Un / (h + slip) * self.area))
+        cy = float(np.sum(mu * self.Vn / (h + slip) * self.area))
+        return cx + px, cy + py
+
+
+SEQUENCE_MIN_CELLS = 64
+"""A base mesh of at least twice this many cells per direction (and even counts) is
+cold-started on the mesh of every other base line (the tensor grid's grid sequencing), and
+that solution flags the base's cells for the first refinement (Tol1 set on it; as the
+graded family's coarse flight picks its grading) and starts the refined mesh: the base
+itself is not flown. Femto 257 x 257, 1 level, ratio 0.02 (128-cell base): flying the base
+cold 2.0 s, FH 10.5067 nm (23k nodes); from the 64-cell start 1.5 s, same FH; flags from the
+start 1.3 s, 10.5286 nm (27k nodes: its lower max eps flags more). Not below 64 cells,
+where the femto's cold flight may fail (README)."""
+
+
+def coarse_start_mesh(base: LocalMesh):
+    """The cold-start mesh of ``base`` (a uniform base mesh): its every other line, or None
+    (:data:`SEQUENCE_MIN_CELLS`)."""
+    if min(base.nx0, base.ny0) < 2 * SEQUENCE_MIN_CELLS or base.nx0 % 2 or base.ny0 % 2 or np.any(base.level):
+        return None
+    return uniform_mesh(base.length_m, base.width_m, base.nx0 // 2, base.ny0 // 2,
+                        base.x_lines_m[::2], base.y_lines_m[::2])
 
 
 def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
@@ -177,6 +222,15 @@ def _carry_over(old: LocalSetup, P, new: LocalMesh, n_u_new: int):
     out = np.ones(n_u_new)
     out[:new.n] = P[c] + gx[c] * (xc - ox[c]) + gy[c] * (yc - oy[c])
     return np.maximum(out, 0.05)
+
+
+def _on_cells(source: LocalMesh, target: LocalMesh):
+    """(target.n,) the cell of ``source`` holding each target cell's centre (identity when
+    they are one mesh)."""
+    if source is target:
+        return np.arange(target.n)
+    loc = Locator(source)
+    return loc.find(*loc.units_of(*target.centres_m()))
 
 
 def _criteria(setup: LocalSetup, P, theta, criterion):
@@ -231,32 +285,49 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
     vel = _velocity(conditions, mesh, velocity)
     air = conditions.air
     h_ref = float(theta[0])
-    P, iters, level, setup, problem = None, 0, None, None, None
+    iters, level, setup, problem = 0, None, None, None
     tol1 = None
-    for k in range(options.levels + 1):
-        if k > 0:
-            eps = _criteria(setup, level.P, level.theta, options.criterion)
-            if tol1 is None:   # Tol1 = r max eps on the base mesh (eq. 7.13), then fixed
-                tol1 = {name: options.ratio * float(e.max()) for name, e in eps.items()}
-            flags = np.zeros(mesh.n, bool)
-            for name, e in eps.items():   # Tol1 in base-cell units: 2^l on level l
-                flags |= e >= tol1[name] * 2.0 ** mesh.level
-            mesh = refine(mesh, flags)
-        # the cold start on the base mesh with the robust power-law flux (as the graded
-        # family's adapting flight), the refined meshes with ``scheme``
-        new = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
-                               mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
-                               slip=conditions.slip, h_ref_m=h_ref, scheme=scheme if k else "power_law",
-                               interface=options.interface)
-        if k > 0:
-            P = _carry_over(setup, level.P, mesh, new.pattern.n) if level.converged else None
-        setup = new
+
+    def fly(mesh, scheme_k, start, final):
+        """Fly ``mesh``: cold (``start`` None) or from ``start(setup) -> P``."""
+        setup = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
+                                 mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
+                                 slip=conditions.slip, h_ref_m=h_ref, scheme=scheme_k, interface=options.interface)
         problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
                                      conditions, tol, max_iter)
-        if P is None:
-            level = fly_attitude_newton(problem, theta, None)
-        else:
-            level = fly_level(problem, theta, P, final=k == options.levels)
+        P0 = None if start is None else start(setup)
+        level = fly_attitude_newton(problem, theta, None) if P0 is None else \
+            fly_level(problem, theta, P0, final=final)
+        return setup, problem, level
+
+    def carried(old, level):
+        """The converged pressure of ``old`` as a start of the next mesh (None: cold)."""
+        if level is None or not level.converged:
+            return None
+        return lambda new: _carry_over(old, level.P, new.mesh, new.pattern.n)
+
+    coarse = coarse_start_mesh(mesh)
+    if coarse is not None:   # the cold start on a coarser mesh (grid sequencing)
+        setup, problem, level = fly(coarse, "power_law", None, False)
+        iters += level.iterations
+        if level.converged:
+            theta = level.theta
+    for k in range(options.levels + 1):
+        if k == 0 and coarse is not None and level.converged:
+            continue   # the base's flags come from the cold-start mesh's solution
+        if k > 0:
+            eps = _criteria(setup, level.P, level.theta, options.criterion)
+            if tol1 is None:   # Tol1 = r max eps on the first flown mesh (eq. 7.13), then fixed
+                tol1 = {name: options.ratio * float(e.max()) for name, e in eps.items()}
+            flags = np.zeros(mesh.n, bool)
+            on = _on_cells(setup.mesh, mesh)
+            for name, e in eps.items():   # Tol1 in base-cell units: 2^l on level l
+                flags |= e[on] >= tol1[name] * 2.0 ** mesh.level
+            mesh = refine(mesh, flags)
+        # the base mesh with the robust power-law flux (as the graded family's adapting
+        # flight), the refined meshes with ``scheme``
+        setup, problem, level = fly(mesh, scheme if k else "power_law", carried(setup, level),
+                                    k == options.levels)
         iters += level.iterations
         if level.converged:
             theta = level.theta
