@@ -49,6 +49,22 @@ def test_ledger_waits_for_a_missing_message_and_accepts_late_ticks():
     assert ledger.complete == 2
 
 
+def test_ledger_keeps_a_later_steps_time_that_an_abandoned_attempt_had():
+    """Step 1 tried to end at 1000 ns and was halved to 125; step 8 (steps of 125 ns) ends at
+    1000 ns. Forgetting step 1's abandoned time once step 1 is complete must not forget step 8's."""
+    ledger = StepLedger({"/out": 0})
+    ledger.note("/out", 0)
+    ledger.note_tick(1, 1000)             # the abandoned attempt
+    ledger.note_tick(1, 125)
+    for step in range(2, 9):
+        ledger.note_tick(step, 125 * step)   # step 8's tick names 1000 ns again
+    for step in range(1, 8):
+        ledger.note("/out", 125 * step)
+    assert ledger.complete == 7
+    ledger.note("/out", 1000)
+    assert ledger.complete == 8
+
+
 def _bag(path, steps, skip=()):
     """A bag with /clock and /out for steps 0..steps of 1 us, without the (topic, step) in ``skip``."""
     data = TS.serialize_cdr(TS.types["std_msgs/msg/Float64"](data=1.0), "std_msgs/msg/Float64")

@@ -100,7 +100,9 @@ class StepLedger:
             self.complete = complete
             times = self._times
             while len(times) > 1 and times[0][1] < complete:   # keep the complete step's own time
-                self._step_of.pop(times.popleft()[0], None)
+                t_ns, step = times.popleft()
+                if self._step_of.get(t_ns) == step:   # an abandoned attempt's time may be a later step's now
+                    del self._step_of[t_ns]
 
 
 @dataclass(frozen=True)

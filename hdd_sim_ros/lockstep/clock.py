@@ -111,6 +111,7 @@ class LockstepClock:
         self.heartbeat = heartbeat if heartbeat is not None else _no_heartbeat
         self.recorded = -1
         self.segments = []
+        self._recovering = False   # a halved step was taken: the next ones grow back (next_dt_ns)
         self.paused = False
         self.budget = None
         self.stop_requested = False
@@ -249,11 +250,15 @@ class LockstepClock:
         that does not converge in ``max_iterations`` is retried from the committed state with
         half the step, iterations numbered on (the ticks' ``first_iteration`` marks the
         retry), down to ``min_dt_us``; below it the run stops naming who could not converge.
+        The next step starts from the step size that converged (:func:`next_dt_ns`: it grows
+        back by doubling after steps that needed no cut), so a stretch that needs small steps
+        is not retried from the full dt at every step.
         A ``stop`` from any participant accepts the step and ends the run after it."""
         step = self.step + 1
         names = self.config.participants
         self._wait_for_recorder(step)
         first = 0
+        halved = False
         while True:
             t_next = self.t_ns + dt_ns
             why = None
@@ -287,7 +292,9 @@ class LockstepClock:
                         self.stopped_by = f"stopped by {', '.join(stops)} after step {step}"
                         self.stop_requested = True
                     requests = [r.dt_max_ns for r in reports if r.dt_max_ns > 0]
-                    return min([self.config.dt_ns] + requests)
+                    next_dt, self._recovering = next_dt_ns(self.config.dt_ns, dt_ns, halved, self._recovering,
+                                                           requests)
+                    return next_dt
             else:
                 again = ", ".join(r.name for r in reports if r.status == proto.AGAIN)
                 why = f"not converged after {self.config.max_iterations} iterations (still iterating: {again})"
@@ -296,6 +303,7 @@ class LockstepClock:
                                 f"and dt is at its floor lockstep_clock.min_dt_us = {self.config.min_dt_ns / 1e3:g}; "
                                 "raise max_iterations or lower min_dt_us", 5)
             dt_ns //= 2
+            halved = True
             first = iteration + 1
 
 
@@ -312,6 +320,23 @@ class LockstepClock:
             raise RunFailed(f"step {step}: no acknowledgement within {self.config.step_timeout_s:g} s from: "
                             f"{recorder} (bag written up to step {self.recorded}; the clock runs at most "
                             f"{self.config.window_steps} steps ahead of it)", 4)
+
+
+def next_dt_ns(base_ns, taken_ns, halved, recovering, requests=()):
+    """-> (size of the step after one of ``taken_ns``, still recovering).
+
+    A step that had to be halved to converge starts a recovery: the next step is the size that
+    converged, and each step of the recovery that converges without a cut doubles it, back to
+    the base dt. Otherwise the next step is the base dt. Never above a participant's ``dt_max``
+    request (the near-contact rule asks for its step and gets it back at once when it lifts)."""
+    if halved:
+        grown, recovering = taken_ns, True
+    elif recovering:
+        grown = 2 * taken_ns
+        recovering = grown < base_ns
+    else:
+        grown = base_ns
+    return min([base_ns, grown, *requests]), recovering
 
 
 def add_step(segments, dt_ns):

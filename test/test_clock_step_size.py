@@ -1,0 +1,63 @@
+"""The clock's step size after a cut: a stretch that needs small steps starts each step from
+the size that converged and grows back by doubling (lockstep/clock.py, next_dt_ns), instead of
+retrying every step from the full dt (a near-contact crush took ~26 exchanges per step)."""
+from hdd_sim_ros.lockstep import protocol as proto
+from hdd_sim_ros.lockstep.bus import LocalBus
+from hdd_sim_ros.lockstep.clock import ClockConfig, LockstepClock, next_dt_ns
+from hdd_sim_ros.bag.completeness import step_times_ns
+
+
+class _Stiff:
+    """A participant that cuts any attempt longer than ``limit_ns`` whose end lies in
+    [t0_ns, t1_ns) (a stretch of the run that needs small steps); final otherwise."""
+
+    def __init__(self, bus, limit_ns, t0_ns, t1_ns, dt_max_ns=0):
+        self.bus, self.limit_ns, self.t0_ns, self.t1_ns, self.dt_max_ns = bus, limit_ns, t0_ns, t1_ns, dt_max_ns
+        self.attempts = 0
+        bus.subscribe(proto.TICK_TOPIC, proto.Int64MultiArray, self._on_tick)
+
+    def _on_tick(self, msg):
+        tick = proto.decode_tick(msg)
+        if tick.command == proto.CMD_STOP:
+            self.bus.publish(proto.REPORT_TOPIC, proto.encode_report(
+                proto.Report("stiff", tick.step, 0, tick.t_ns, proto.STOPPED)))
+            return
+        self.attempts += 1
+        stiff = self.t0_ns <= tick.t_ns < self.t1_ns and tick.dt_ns > self.limit_ns
+        self.bus.publish(proto.DATA_PREFIX + "stiff", proto.encode_data(
+            tick, (), (), status=proto.CUT if stiff else proto.FINAL, dt_max_ns=self.dt_max_ns))
+
+
+def _run(limit_ns=125, t0_ns=10_000, t1_ns=20_000, duration_ns=40_000):
+    bus = LocalBus("/t")
+    clock = LockstepClock(bus, ClockConfig(("stiff",), 1000, duration_ns, step_timeout_s=1.0,
+                                           progress_interval_s=100.0))
+    stiff = _Stiff(bus, limit_ns, t0_ns, t1_ns)
+    clock._ready.add("stiff")
+    result = clock.run()
+    assert result.ok, result.reason
+    return result, stiff
+
+
+def test_steps_after_a_cut_start_from_the_size_that_converged_and_double_back():
+    result, stiff = _run()
+    times = step_times_ns(result.segments)
+    sizes = [b - a for a, b in zip(times, times[1:])]
+    inside = [d for t, d in zip(times[1:], sizes) if 10_000 < t < 20_000]
+    assert set(inside) == {125}                      # the whole stiff stretch at the size that works
+    after = [d for t, d in zip(times[1:], sizes) if t >= 20_000]
+    assert after[:4] == [250, 500, 1000, 1000]       # doubling back to the base dt once it lifts
+    assert times[-1] == 40_000
+    # attempts: one halving series (1000, 500, 250, 125) into the stretch, then one failed
+    # doubling per step inside it, never the full dt again
+    steps = len(sizes)
+    assert stiff.attempts <= 2 * steps + 4, (stiff.attempts, steps)
+
+
+def test_next_dt_rule():
+    assert next_dt_ns(1000, 1000, False, False) == (1000, False)
+    assert next_dt_ns(1000, 125, True, False) == (125, True)       # converged after halving: keep it
+    assert next_dt_ns(1000, 125, False, True) == (250, True)       # converged at once: double
+    assert next_dt_ns(1000, 500, False, True) == (1000, False)     # back at the base
+    assert next_dt_ns(1000, 100, False, False, [100]) == (100, False)   # a dt_max request: as asked
+    assert next_dt_ns(1000, 100, False, False) == (1000, False)    # ... and back at once when it lifts
