@@ -50,6 +50,17 @@ def test_graded_grid_is_smooth_and_hits_features(n):
     assert ratio.max() < 1.6, ratio.max()
 
 
+
+@pytest.mark.parametrize("n", [129, 32769])
+def test_graded_family_puts_rail_edges_on_nodes_exactly_at_any_size(n):
+    # the femto's x edges (0.20 and 0.22 mm 20 um apart: one is skipped by the stretch) on
+    # the uniform family; at n = 32769 a node once overtook its neighbour (issue 12)
+    edges = [6e-05, 0.0002, 0.00022, 0.00024, 0.00028, 0.00056, 0.00062, 0.00066, 0.0007,
+             0.00076, 0.00084]
+    x = graded_coords(n, 0.85e-3, ((0.0, 1.0),), align=edges)
+    assert np.all(np.diff(x) > 0)
+    assert max(np.min(np.abs(x - e)) for e in edges) == 0.0
+
 # --- graded family + second-order ("tvd") flux on the shipped femto design -------------
 # Property: with the exact face integrals, the limited second-order convection flux and
 # the pressure-adapted graded family (grid_options={"adapt": "pressure"}: one fixed mapping,

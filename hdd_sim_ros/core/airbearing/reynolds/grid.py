@@ -180,8 +180,12 @@ def graded_coords(n, length, features=(), grading=12.0, align=(), base_intervals
     if B < 2:
         raise ValueError(f"base_intervals: must be >= 2, got {base_intervals!r}")
     feats = [(float(x), float(f)) for x, f in features if 0.0 <= x <= length and 0 < f < 1]
+    # the stretch's kinks (features, align positions) are knots of the fine mapping, so
+    # they land on their nodes exactly whatever n (without: ~nm off, and for n > ~20k
+    # a node assigned to an edge below can overtake its neighbour)
+    knots = [float(a) for a in (*(x for x, _ in feats), *align) if 0.0 < float(a) < length]
     if not feats:
-        xf = np.linspace(0.0, length, 4001)
+        xf = np.union1d(np.linspace(0.0, length, 4001), knots)
         s0 = xf / length
     else:
         fmin = min(f for _, f in feats)
@@ -189,7 +193,7 @@ def graded_coords(n, length, features=(), grading=12.0, align=(), base_intervals
         for xe, _ in feats:
             d = length * np.geomspace(1e-3 * fmin / B, 2.0, 800)
             pts += [xe - d, xe + d]
-        xf = np.unique(np.clip(np.concatenate(pts), 0.0, length))
+        xf = np.unique(np.clip(np.concatenate(pts + [np.asarray(knots, float)]), 0.0, length))
         phi = np.ones_like(xf)
         for xe, f in feats:
             phi = np.minimum(phi, f + grading * np.abs(xf - xe) / length)
