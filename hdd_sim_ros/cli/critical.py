@@ -165,11 +165,6 @@ def build_points(args, variants):
             for label, scenario, digest, start in variants for pulse in args.pulse_ms for sign in signs]
 
 
-def _open_client(args):
-    from hdd_sim_ros.sweep.cluster import local_client, remote_client
-    return remote_client(args.scheduler) if args.scheduler else local_client(args.workers)
-
-
 def main(args):
     try:
         variants = resolve_variants(args)
@@ -198,26 +193,17 @@ def main(args):
                              keep_bags=args.keep_bags)
     print(f"hdd-sim critical: {len(points)} points, store {store.path} ({len(store)} probes held)", file=sys.stderr)
     wall0 = time.monotonic()
-    client = None
+    from hdd_sim_ros.sweep.cluster import ClusterStartError, sweep_client
     try:
-        try:
-            client = _open_client(args)
-        except (OSError, ValueError) as exc:
-            print(f"hdd-sim critical: cannot start the dask cluster: {exc}", file=sys.stderr)
-            return 2
-        workers = sum(client.nthreads().values())
-        print(f"hdd-sim critical: dask cluster {client.scheduler.address}, {workers} worker threads", file=sys.stderr)
-        stats = run_sweep(client, points, store, settings)
+        with sweep_client(args.scheduler, args.workers, "hdd-sim critical") as (client, workers):
+            stats = run_sweep(client, points, store, settings)
+    except ClusterStartError as exc:
+        print(f"hdd-sim critical: cannot start the dask cluster: {exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"hdd-sim critical: interrupted; {len(store)} finished probes are in {store.path} "
               "(the same command resumes from them)", file=sys.stderr)
         return 130
-    finally:
-        if client is not None:
-            cluster = client.cluster
-            client.close()
-            if cluster is not None:
-                cluster.close()
     summaries = [point_summary(p) for p in points]
     result = {"scenario": str(args.scenario), "variants": [v[0] for v in variants], "tolerance_g": args.tolerance_g,
               "layout": args.layout, "workers": workers, "points": summaries, "probes_run": stats.run,

@@ -135,11 +135,6 @@ def table_lines(records):
     return lines
 
 
-def _open_client(args):
-    from hdd_sim_ros.sweep.cluster import local_client, remote_client
-    return remote_client(args.scheduler) if args.scheduler else local_client(args.workers)
-
-
 def main(args):
     from hdd_sim_ros.sweep.store import ResultStore
     from hdd_sim_ros.sweep.stability_map import run_map
@@ -163,26 +158,17 @@ def main(args):
     store = ResultStore(out_dir / "designs.jsonl")
     print(f"hdd-sim stability: {len(tasks)} designs, store {store.path} ({len(store)} held)", file=sys.stderr)
     wall0 = time.monotonic()
-    client = None
+    from hdd_sim_ros.sweep.cluster import ClusterStartError, sweep_client
     try:
-        try:
-            client = _open_client(args)
-        except (OSError, ValueError) as exc:
-            print(f"hdd-sim stability: cannot start the dask cluster: {exc}", file=sys.stderr)
-            return 2
-        workers = sum(client.nthreads().values())
-        print(f"hdd-sim stability: dask cluster {client.scheduler.address}, {workers} worker threads", file=sys.stderr)
-        records, stats = run_map(client, tasks, store, retries=args.retries)
+        with sweep_client(args.scheduler, args.workers, "hdd-sim stability") as (client, workers):
+            records, stats = run_map(client, tasks, store, retries=args.retries)
+    except ClusterStartError as exc:
+        print(f"hdd-sim stability: cannot start the dask cluster: {exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"hdd-sim stability: interrupted; finished designs are in {store.path} (the same command resumes)",
               file=sys.stderr)
         return 130
-    finally:
-        if client is not None:
-            cluster = client.cluster
-            client.close()
-            if cluster is not None:
-                cluster.close()
     from hdd_sim_ros.stability_plots import write_stability_map
     result = {"slider": str(args.slider or args.cml), "pattern_method": args.pattern_method, "pitch_nm": args.pitch_nm,
               "pattern_height_nm": list(args.pattern_height_nm), "recess_ratio": list(args.recess_ratio),

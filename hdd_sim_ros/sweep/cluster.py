@@ -8,15 +8,20 @@
   importable and the sweep's output folder at the same path (a shared file system) for its
   logs, while the results store is written here. :func:`check_scheduler` answers whether the
   address takes a connection, before anything starts.
+* :func:`sweep_client`: the one of the two a sweep's ``--scheduler`` / ``--workers`` ask for,
+  announced on stderr and closed (with its local cluster) when the sweep ends.
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import socket
+import sys
 from urllib.parse import urlsplit
 
-__all__ = ["local_client", "remote_client", "check_scheduler", "scheduler_host_port"]
+__all__ = ["ClusterStartError", "local_client", "remote_client", "sweep_client", "check_scheduler",
+           "scheduler_host_port"]
 
 SCHEMES = ("tcp", "tls")
 
@@ -62,3 +67,28 @@ def remote_client(address: str, timeout_s: float = 10.0):
     from distributed import Client
     check_scheduler(address, timeout_s)
     return Client(address, timeout=timeout_s)
+
+
+class ClusterStartError(RuntimeError):
+    """The sweep's dask cluster could not be started or reached (the message says why)."""
+
+
+@contextlib.contextmanager
+def sweep_client(scheduler: str | None, workers: int | None, prog: str):
+    """``(client, worker threads)`` for a sweep: :func:`remote_client` of ``scheduler`` if given,
+    else :func:`local_client` of ``workers``; printed on stderr under ``prog``. A failure to
+    start raises :class:`ClusterStartError`; errors of the sweep itself pass through. The client
+    and its local cluster are closed on the way out, however the sweep ends."""
+    try:
+        client = remote_client(scheduler) if scheduler else local_client(workers)
+    except (OSError, ValueError) as exc:
+        raise ClusterStartError(str(exc)) from None
+    try:
+        threads = sum(client.nthreads().values())
+        print(f"{prog}: dask cluster {client.scheduler.address}, {threads} worker threads", file=sys.stderr)
+        yield client, threads
+    finally:
+        cluster = client.cluster
+        client.close()
+        if cluster is not None:
+            cluster.close()
