@@ -62,3 +62,14 @@ def cli_here(capsys):
         out = capsys.readouterr()
         return CliResult(code, out.out, out.err)
     return run
+
+
+@pytest.fixture(scope="module")
+def client():
+    """A dask client of 2 in-process workers (thread each) for the sweep engines' tests."""
+    from distributed import Client, LocalCluster
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None)
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()

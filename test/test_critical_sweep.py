@@ -116,15 +116,6 @@ def test_scenario_hash_ignores_only_the_probe_values():
     assert scenario_hash(a, leave) == scenario_hash(b, leave) != scenario_hash(c, leave)
 
 
-@pytest.fixture(scope="module")
-def client():
-    from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None)
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
-
 
 def _points(options, pulses=(0.2, 1.0, 3.0), signs=("positive", "negative")):
     return [make_point("stand-in", {"x": {}}, "h0", p, s, probe_duration_ms(p), options) for p in pulses for s in signs]

@@ -67,15 +67,6 @@ def crash_once(task):
     return stand_in(task)
 
 
-@pytest.fixture(scope="module")
-def client():
-    from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None)
-    c = Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
-
 
 def _tasks(heights=(1.0, 2.0, 3.0), ratios=(0.25, 0.5, 0.75)):
     out = []
