@@ -33,6 +33,7 @@ def ensure_env():
     """Create .venv and install the pinned requirements unless already done."""
     fingerprint = _fingerprint()
     if STAMP.exists() and STAMP.read_text() == fingerprint and PY.exists():
+        _link_checkout()
         return
     if sys.version_info[:2] != (3, 11):
         sys.exit(f"bootstrap.py: Python 3.11 is required (ROS 2 Jazzy wheels); this is {sys.version.split()[0]}")
@@ -52,8 +53,18 @@ def _link_checkout():
                           check=True, capture_output=True, text=True).stdout.strip()
     Path(site, "hdd_sim_ros_checkout.pth").write_text(str(ROOT) + "\n")
     launcher = VENV / "bin" / "hdd-sim"
-    launcher.write_text(f"#!{PY}\nfrom hdd_sim_ros.cli.main import main\nraise SystemExit(main())\n")
-    launcher.chmod(0o755)
+    text = launcher_text(PY)
+    if not launcher.exists() or launcher.read_text() != text:
+        launcher.write_text(text)
+        launcher.chmod(0o755)
+
+
+def launcher_text(python) -> str:
+    """The ``hdd-sim`` script. The main guard matters: dask's worker processes (``hdd-sim
+    critical``, ``hdd-sim stability``) are spawned, and a spawned child re-runs the parent's
+    main script as ``__mp_main__``; without the guard it would start the CLI again."""
+    return (f"#!{python}\nfrom hdd_sim_ros.cli.main import main\n\n"
+            "if __name__ == \"__main__\":\n    raise SystemExit(main())\n")
 
 
 def main(argv):

@@ -28,11 +28,22 @@ def cli_env():
     return env
 
 
+@pytest.fixture(scope="session")
+def hdd_sim_script(tmp_path_factory):
+    """The ``hdd-sim`` script exactly as ``bootstrap.py`` writes it, for this interpreter."""
+    import bootstrap
+    script = tmp_path_factory.mktemp("bin") / "hdd-sim"
+    script.write_text(bootstrap.launcher_text(sys.executable))
+    script.chmod(0o755)
+    return script
+
+
 @pytest.fixture
-def run_cli():
-    """Run ``hdd-sim ARGS`` in a subprocess; returns the CompletedProcess."""
+def run_cli(hdd_sim_script):
+    """Run ``hdd-sim ARGS`` in a subprocess, through the launcher users run; returns the
+    CompletedProcess."""
     def run(args, timeout=120):
-        return subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", *map(str, args)], cwd=ROOT,
+        return subprocess.run([str(hdd_sim_script), *map(str, args)], cwd=ROOT,
                               env=cli_env(), capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
     return run
 

@@ -72,7 +72,7 @@ def _sources(scope):
 
 
 def _local_modules():
-    names = {"hdd_sim_ros"}
+    names = {"hdd_sim_ros", "bootstrap"}   # bootstrap.py: the checkout's own set-up script
     for folder in LOCAL_DIRS:
         names.update(p.stem for p in (ROOT / folder).rglob("*.py"))
     return names

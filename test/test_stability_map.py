@@ -129,13 +129,15 @@ def test_bad_input_is_one_line_naming_the_option_exit_2(cli_here, tmp_path, args
 
 
 @pytest.mark.slow
-def test_femto_map_end_to_end(tmp_path, cli_here):
-    """Two designs on 17 x 17, 30 us: the smooth design is the plain tap test's numbers (the
-    same solve), the patterned one flies lower (Fig. 6.11's trend); JSON and PNG written."""
+def test_femto_map_end_to_end(tmp_path, run_cli):
+    """Two designs on 17 x 17, 30 us, through the ``hdd-sim`` script with a LocalCluster of
+    spawned workers (a script without a main guard fails here: each spawned worker re-runs
+    it): the smooth design is the plain tap test's numbers (the same solve), the patterned
+    one flies lower (Fig. 6.11's trend); JSON and PNG written."""
     from hdd_sim_ros.core.airbearing.dynamics.tap_test import tap_test
     from hdd_sim_ros.core.airbearing.steady.fly import load_case
-    run = cli_here(["stability", FEMTO, "--pattern-height-nm", "0", "2", "--recess-ratio", "0.5", "--grid", "17",
-                    "--duration-us", "30", "--workers", "2", "--out", str(tmp_path), "--json"])
+    run = run_cli(["stability", FEMTO, "--pattern-height-nm", "0", "2", "--recess-ratio", "0.5", "--grid", "17",
+                   "--duration-us", "30", "--workers", "2", "--out", str(tmp_path), "--json"], timeout=300)
     assert run.returncode == 0, run.stderr[-3000:]
     out = json.loads(run.stdout)
     smooth, patterned = out["designs"]
