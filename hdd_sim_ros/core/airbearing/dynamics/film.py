@@ -51,7 +51,7 @@ from hdd_sim_ros.core.airbearing.reynolds.interface_forces import CONTACT_FLOOR_
 from hdd_sim_ros.core.airbearing.reynolds.transient import FilmStepFailed, TransientReynolds
 from hdd_sim_ros.core.airbearing.steady.attitude import AttitudeResult, build_setup
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance
-from hdd_sim_ros.core.airbearing.steady.coupled_newton import min_gap
+from hdd_sim_ros.core.airbearing.steady.coupled_newton import min_gap, pressure_weights
 
 __all__ = ["FilmLoads", "FilmStepFailed", "TransientFilm", "generalized_load_map", "GW_REACH_SIGMA"]
 
@@ -192,7 +192,7 @@ class TransientFilm:
         sol = self.reynolds.trial(dt_s, theta)
         loads = self.balance.loads(sol.P, theta)
         dP = self.reynolds.sensitivities(exact=self.exact_jacobian)
-        dloads = self.balance.wP @ dP
+        dloads = pressure_weights(self.balance, sol.P, theta) @ dP
         h = None
         if self.forces is not None:   # interface forces depend on the gap at fixed pressure
             h = self.setup.sampling.cv_gap_m(*theta)

@@ -115,6 +115,22 @@ def face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
     return out
 
 
+def smooth_mean_gaps(setup, fh_m, pitch_rad, roll_rad, derivatives: bool = False):
+    """The faces' convective gaps hc = <int H^-2 dX / int H^-3 dX>_across of the slider over
+    a smooth disk (dimensionless, x faces (ny, nx-1), y faces (ny-1, nx)), exact or sampled
+    as :func:`face_coefficients` forms them; with ``derivatives`` also their (3, ...)
+    d/d(fh, pitch, roll). What the ABS shear's Poiseuille part needs
+    (:meth:`..steady.balance.ForceBalance.shear_force`): on a node-to-node segment the
+    pressure-driven flux is constant, so int h dp/ds ds = (p_b - p_a) h_ref hc."""
+    s = setup.sampling
+    if uses_exact_faces(s):
+        out = s.face_integrals(fh_m, pitch_rad, roll_rad, setup.h_ref_m, derivatives=derivatives)
+    else:
+        g, L = s.grid, s.grid.length_m
+        out = _sampled_sums(setup, fh_m, pitch_rad, roll_rad, np.diff(g.x_m) / L, np.diff(g.y_m) / L, derivatives)
+    return (out[1], out[3], out[5], out[7]) if derivatives else (out[1], out[3])
+
+
 def _face_coefficients(setup, fh_m, pitch_rad, roll_rad, *,
                       derivatives: bool = False, t_s: float | None = None) -> FaceCoefficients:
     """:func:`face_coefficients` without its one-entry cache."""

@@ -404,6 +404,10 @@ class GapSampling:
         from the sub-point samples, here without the staircase error. With
         ``derivatives`` also (dg3x, dhcx, dg3y, dhcy), each (3, ...) d/d(fh, pitch, roll).
         """
+        key = (float(fh_m), float(pitch_rad), float(roll_rad), float(h_ref_m))
+        memo = getattr(self, "_integrals_last", None)   # the loads ask for the Reynolds solve's attitude
+        if memo is not None and memo[0] == key and (memo[1] or not derivatives):
+            return memo[2] if derivatives else memo[2][:4]
         g = self.grid
         if self.xq is None:  # built on first use: ~0.2-2.5 s per grid, not needed by the default path
             xq, yq = _build_quadratures(self.geometry, g)
@@ -416,9 +420,10 @@ class GapSampling:
             oy = (z, z, dz, dz) if derivatives else (z, z)
         else:
             oy = self.yq.integrals(*args)
-        if not derivatives:
-            return ox[0], ox[1], oy[0], oy[1]
-        return ox[0], ox[1], oy[0], oy[1], ox[2], ox[3], oy[2], oy[3]
+        out = (ox[0], ox[1], oy[0], oy[1]) if not derivatives else \
+            (ox[0], ox[1], oy[0], oy[1], ox[2], ox[3], oy[2], oy[3])
+        object.__setattr__(self, "_integrals_last", (key, derivatives, out))
+        return out
 
     def plane(self, ax, ay, fh_m, pitch_rad, roll_rad):
         """Plane part of the gap fh + pitch*ax - roll*ay for 4-D sample layouts (m)."""

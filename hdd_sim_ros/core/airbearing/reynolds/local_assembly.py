@@ -538,6 +538,19 @@ class LocalSetup:
         w = self._poiseuille_weights(P)
         return np.stack([dhc @ w[0], dhc @ w[1]])
 
+    def poiseuille_pressure_derivative(self, theta) -> np.ndarray:
+        """(2, n_u) d(Fx, Fy)/dP of :meth:`poiseuille_force` (linear in P: the weights'
+        pressure differences carried back through the extended values, ``faces.T``)."""
+        ef = self.faces
+        _g3, hc, _d, _dh = self.face_integrals(*theta)
+        c = np.where(ef.tiles, (ef.t1 - ef.t0) * hc, 0.0) * (-0.5 * self.ambient_pa * self.h_ref_m)
+        out = []
+        for axis in (0, 1):
+            v = np.where(ef.axis == axis, c, 0.0)
+            on_ext = np.bincount(ef.b, v, ef.n_ext) - np.bincount(ef.a, v, ef.n_ext)
+            out.append(ef.T.T @ on_ext)
+        return np.stack(out)
+
     def _poiseuille_weights(self, P):
         """(2, nf): -(1/2) p_a h_ref (P_b - P_a) times the extent across, per tiling x face
         (row 0) and y face (row 1): the Poiseuille force is these dotted with hc."""

@@ -72,7 +72,7 @@ from hdd_sim_ros.core.airbearing.reynolds.flow_factor import SQRT_PI  # noqa: F4
 from hdd_sim_ros.core.airbearing.reynolds.grid import (Grid, geometry_features, make_grid, merge_features,
                                                       pressure_features, sample_gap)
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance, LevelProblem, LevelResult
-from hdd_sim_ros.core.airbearing.steady.coupled_newton import fly_coupled, min_gap, sensitivities
+from hdd_sim_ros.core.airbearing.steady.coupled_newton import fly_coupled, min_gap, pressure_weights, sensitivities
 from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup, face_coefficients, solve_reynolds
 
 log = logging.getLogger(__name__)
@@ -172,7 +172,7 @@ def fly_attitude_newton(problem: LevelProblem, theta, P) -> LevelResult:
         B, Dd = sensitivities(setup, bal, th, sol.P, nun,
                               face_coefficients(setup, *th, derivatives=True))
         Jac = np.zeros((3, 3))
-        Jac[:, :nun] = Dd - bal.wP @ sol.lu.solve(B)
+        Jac[:, :nun] = Dd - pressure_weights(bal, sol.P, th) @ sol.lu.solve(B)
         return Jac
 
     try:

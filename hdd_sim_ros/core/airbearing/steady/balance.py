@@ -8,8 +8,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import scipy.sparse as sp
+
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
 from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup
+from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import smooth_mean_gaps
+from hdd_sim_ros.core.airbearing.reynolds.transient import TAYLOR_LIMIT
 
 __all__ = ["ForceBalance", "LevelProblem", "LevelResult"]
 
@@ -54,6 +58,14 @@ class ForceBalance:
             else:
                 Un, Vn = velocity(g.x_m[None, :] + 0 * g.y_m[:, None], g.y_m[:, None] + 0 * g.x_m)
             self.Un, self.Vn = np.asarray(Un, float), np.asarray(Vn, float)
+            # Poiseuille part: -(1/2) p_a h_ref (P_b - P_a) hc times each face's extent across
+            ys, yn = g.cv_bounds_y()
+            xw, xe = g.cv_bounds_x()
+            c = -0.5 * pa * setup.h_ref_m
+            self._pois_x = c * (yn - ys)[:, None] * np.ones((1, g.nx - 1))
+            self._pois_y = c * (xe - xw)[None, :] * np.ones((max(g.ny - 1, 0), 1))
+            self._diff_x, self._diff_y = _node_differences(g.ny, g.nx)
+            self._gap_base = None   # (theta, hcx, hcy, dhcx, dhcy) of the last exact derivatives
 
     def loads(self, P, theta):
         """(3,) (F, M_pitch, M_roll) in N, N m, N m."""
@@ -69,34 +81,107 @@ class ForceBalance:
         return out
 
     def shear_force(self, P, theta):
-        """ABS shear force (Fx, Fy) on the slider (N): Couette + Poiseuille."""
-        h, slip, dpdx, dpdy = self._shear_terms(P, theta)
+        """ABS shear force (Fx, Fy) on the slider (N): Couette mu U / (h + slip) at the nodes
+        plus Poiseuille -(1/2) int h grad p dA from the faces' strip integrals: on a
+        node-to-node segment the pressure-driven flux is constant, so int h dp/ds ds =
+        (p_b - p_a) h_ref hc (:func:`.face_coefficients.smooth_mean_gaps`). A node gap times
+        a nodal pressure gradient is first order and wrong at a step, where the pressure
+        drop sits on the thin side: on the pico taper-flat (adaptive 129 x 129) it gave
+        Fy = -13.2 uN (-6.2 on 257) where the strip integrals give +0.1 uN."""
+        h, slip = self._couette_terms(P, theta)
         mu = self.setup.viscosity_pa_s
-        tx = mu * self.Un / (h + slip) - 0.5 * h * dpdx
-        ty = mu * self.Vn / (h + slip) - 0.5 * h * dpdy
-        return float(np.sum(tx * self.area)), float(np.sum(ty * self.area))
+        (px, py), _ = self._poiseuille(P, theta, derivatives=False)
+        return (float(np.sum(mu * self.Un / (h + slip) * self.area)) + px,
+                float(np.sum(mu * self.Vn / (h + slip) * self.area)) + py)
+
+    def poiseuille_force(self, P, theta):
+        """The pressure-driven part of :meth:`shear_force`, (Fx, Fy) in N."""
+        return self._poiseuille(P, theta, derivatives=False)[0]
 
     def shear_force_derivative(self, P, theta) -> np.ndarray:
         """(2, 3) d(Fx, Fy)/d(fh, pitch, roll) of :meth:`shear_force` at fixed pressure
-        (exact: the node gap is linear in the attitude)."""
+        (exact: the node gap is linear in the attitude, the strip integrals have exact
+        derivatives)."""
         g = self.g
-        h, slip, dpdx, dpdy = self._shear_terms(P, theta)
+        h, slip = self._couette_terms(P, theta)
         mu = self.setup.viscosity_pa_s
-        dtx = (-mu * self.Un / (h + slip) ** 2 - 0.5 * dpdx) * self.area
-        dty = (-mu * self.Vn / (h + slip) ** 2 - 0.5 * dpdy) * self.area
         arm_x = (g.length_m - g.x_m)[None, :]
         arm_y = -(g.y_m - 0.5 * g.width_m)[:, None]
-        return np.array([[d.sum(), (d * arm_x).sum(), (d * arm_y).sum()] for d in (dtx, dty)])
+        out = []
+        for U in (self.Un, self.Vn):
+            d = -mu * U / (h + slip) ** 2 * self.area
+            out.append([d.sum(), (d * arm_x).sum(), (d * arm_y).sum()])
+        return np.array(out) + self._poiseuille(P, theta, derivatives=True)[1]
 
-    def _shear_terms(self, P, theta):
-        """Node gap, slip length, dp/dx and dp/dy (0 on a 1-D grid) of the shear force."""
-        g, st = self.g, self.setup
+    def pressure_weights(self, P, theta) -> np.ndarray:
+        """(3, n) d(F, M_pitch, M_roll)/dP at (P, theta): ``wP``, plus with the shear moment
+        the slider thickness times the shear force's pressure derivative (the Poiseuille
+        part is linear in P; the slip length 2 lambda / P makes the Couette part depend on
+        it too). The coupled Newton's and the stiffness's load Jacobian."""
+        if not (self.shear and self.thickness > 0):
+            return self.wP
+        st = self.setup
+        h, slip = self._couette_terms(P, theta)
+        hcx, hcy, _dx, _dy = self._mean_gaps(theta)
+        dF = [self._diff_x.T @ (self._pois_x * hcx).ravel(), self._diff_y.T @ (self._pois_y * hcy).ravel()]
+        if st.slip != "continuum":
+            k = (st.viscosity_pa_s * slip / P.reshape(h.shape) / (h + slip) ** 2 * self.area).ravel()
+            dF = [dF[0] + k * self.Un.ravel(), dF[1] + k * self.Vn.ravel()]
+        w = self.wP.copy()
+        w[1] -= self.thickness * dF[0]
+        w[2] -= self.thickness * dF[1]
+        return w
+
+    def _couette_terms(self, P, theta):
+        """Node gap (m) and slip length (m; 0 in the continuum) of the Couette shear."""
+        st = self.setup
         h = st.sampling.node_gap_m(*theta)
-        p = P.reshape(g.ny, g.nx) * st.ambient_pa
         slip = 0.0 if st.slip == "continuum" else 2.0 * st.mean_free_path_m / P.reshape(h.shape)
-        dpdx = np.gradient(p, g.x_m, axis=1)
-        dpdy = 0.0 if g.one_d else np.gradient(p, g.y_m, axis=0)
-        return h, slip, dpdx, dpdy
+        return h, slip
+
+    def _poiseuille(self, P, theta, derivatives):
+        """Poiseuille shear (Fx, Fy) (N) and, with ``derivatives``, its (2, 3) attitude
+        derivative at fixed P (else None)."""
+        g = self.g
+        p = P.reshape(g.ny, g.nx)
+        wx = self._pois_x * np.diff(p, axis=1)
+        wy = self._pois_y * np.diff(p, axis=0)
+        hcx, hcy, dhcx, dhcy = self._mean_gaps(theta, derivatives)
+        force = (float(np.sum(wx * hcx)), float(np.sum(wy * hcy)))
+        if not derivatives:
+            return force, None
+        return force, np.stack([np.einsum("kij,ij->k", dhcx, wx), np.einsum("kij,ij->k", dhcy, wy)])
+
+    def _mean_gaps(self, theta, derivatives=False):
+        """(hcx, hcy, dhcx, dhcy) of :func:`.face_coefficients.smooth_mean_gaps` at
+        ``theta``: the Taylor expansion about the last exact derivatives when ``theta`` moves
+        the gap at the slider's ends by less than TAYLOR_LIMIT h_ref (as the transient film's
+        coefficients: a time step's later Newton trials), else exact (the d's None unless
+        ``derivatives``; exact ones become the new base)."""
+        theta = np.asarray(theta, float)
+        b, g = self._gap_base, self.g
+        if b is not None:
+            d = theta - b[0]
+            if abs(d[0]) + abs(d[1]) * g.length_m + abs(d[2]) * g.width_m < TAYLOR_LIMIT * self.setup.h_ref_m:
+                return (b[1] + np.tensordot(d, b[3], axes=1), b[2] + np.tensordot(d, b[4], axes=1), b[3], b[4])
+        if not derivatives:
+            return (*smooth_mean_gaps(self.setup, *theta), None, None)
+        hcx, hcy, dhcx, dhcy = smooth_mean_gaps(self.setup, *theta, derivatives=True)
+        self._gap_base = (theta.copy(), hcx, hcy, dhcx, dhcy)
+        return hcx, hcy, dhcx, dhcy
+
+
+def _node_differences(ny, nx):
+    """Sparse (x faces, nodes) and (y faces, nodes) operators P -> P_b - P_a, the faces
+    in the (ny, nx-1) and (ny-1, nx) row-major order of the strip integrals."""
+    idx = np.arange(ny * nx).reshape(ny, nx)
+
+    def op(a, b):
+        m = a.size
+        rows = np.r_[np.arange(m), np.arange(m)]
+        return sp.csr_matrix((np.r_[-np.ones(m), np.ones(m)], (rows, np.r_[a.ravel(), b.ravel()])),
+                             shape=(m, ny * nx))
+    return op(idx[:, :-1], idx[:, 1:]), op(idx[:-1, :], idx[1:, :])
 
 
 @dataclass(frozen=True, eq=False)

@@ -110,16 +110,16 @@ class _Bordered:
     with the pressure following the attitude (the stiffness).
     """
 
-    def __init__(self, setup, bal, theta, P, R, C, scale, nun):
+    def __init__(self, setup, bal, theta, P, R, scale, nun):
         coeffs = face_coefficients(setup, *theta, derivatives=True)
         _R, A = residual_and_jacobian(setup, coeffs, P)
         self.lu, _dP = factor_solve(A, R, "MMD_AT_PLUS_A")
         self.minus_y = _dP
         self.B, Dd = sensitivities(setup, bal, theta, P, nun, coeffs)
         self.X = self.lu.solve(self.B)
-        self.C = C
+        self.C = pressure_weights(bal, P, theta)[:nun] / scale[:nun, None]
         self.D = Dd[:nun] / scale[:nun, None]
-        self.S = self.D - C @ self.X
+        self.S = self.D - self.C @ self.X
 
     def step(self, R, f, minus_y=None):
         """Newton (or chord) step (dP, dtheta[:nun]) for residuals R, f (scaled)."""
@@ -168,7 +168,6 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
     tol, max_iter = problem.tol, problem.max_iter
     g = setup.sampling.grid
     pat = setup.pattern
-    C = bal.wP[:nun] / scale[:nun, None]
     wth = 1.0 / np.array([theta[0], theta[0] / g.length_m, theta[0] / g.width_m])[:nun]
     theta = np.array(theta, float)
     P = np.array(P, float)
@@ -187,7 +186,7 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
         return LevelResult(theta, P, 0, False, f"attitude invalid: {exc}")
     def linearise(th, Pv, Rv, fv):
         """A fresh LU at (th, Pv), its Newton step and that step's largest pressure update."""
-        new = _Bordered(setup, bal, th, Pv, Rv, C, scale, nun)
+        new = _Bordered(setup, bal, th, Pv, Rv, scale, nun)
         step_p, step_th = new.step(Rv, fv, new.minus_y)
         return new, step_p, step_th, float(np.max(np.abs(step_p)))
 
@@ -286,5 +285,12 @@ def _stiffness(setup, bal, theta, P, lu, nun):
         X = factor_solve(A, np.zeros(A.shape[0]), "MMD_AT_PLUS_A")[0].solve(B)
     log.debug("stiffness: %d refinement steps", k + 1)
     Jac = np.zeros((3, 3))
-    Jac[:, :nun] = Dd - bal.wP @ X
+    Jac[:, :nun] = Dd - pressure_weights(bal, P, theta) @ X
     return Jac
+
+
+def pressure_weights(bal, P, theta):
+    """(3, n) d loads/dP of ``bal``: its ``pressure_weights`` (the pressure and the shear
+    moment) where it has them, else the pressure's ``wP``."""
+    weights = getattr(bal, "pressure_weights", None)
+    return bal.wP if weights is None else weights(P, theta)

@@ -153,6 +153,25 @@ class LocalForceBalance:
         out[1], out[2] = -self.thickness * d[0], -self.thickness * d[1]
         return out
 
+    def pressure_weights(self, P, theta) -> np.ndarray:
+        """(3, n_u) d(F, M_pitch, M_roll)/dP: ``wP`` plus, with the shear moment, the slider
+        thickness times the shear force's pressure derivative (Poiseuille, and the slip
+        length's 1/P in the Couette part), as :meth:`.balance.ForceBalance.pressure_weights`."""
+        if not (self.shear and self.thickness > 0):
+            return self.wP
+        st, n = self.setup, self.setup.mesh.n
+        dF = st.poiseuille_pressure_derivative(theta)
+        if st.slip != "continuum":
+            h = st.cell_gap_m(*theta)
+            slip = 2.0 * st.mean_free_path_m / P[:n]
+            k = st.viscosity_pa_s * slip / P[:n] / (h + slip) ** 2 * self.area
+            dF[0, :n] += k * self.Un
+            dF[1, :n] += k * self.Vn
+        w = self.wP.copy()
+        w[1] -= self.thickness * dF[0]
+        w[2] -= self.thickness * dF[1]
+        return w
+
     def shear_force(self, P, theta):
         """ABS shear force (Fx, Fy) on the slider (N): Couette per cell (centre gap) plus
         Poiseuille from the face strip integrals (:meth:`.LocalSetup.poiseuille_force`)."""
