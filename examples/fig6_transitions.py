@@ -8,6 +8,8 @@ Three zoned disks, each a data zone followed by a servo zone, repeating:
 * "same": a servo pattern of another height whose island diameter is chosen (Brent's root
   on the steady minimum clearance, to 1e-3 nm) to give the data pattern's steady minimum
   clearance (6.2.2, Fig. 6.7);
+* "same_shorter": the "same" patterns with the servo wedge ten times shorter (the
+  reference's 6.2.2 used 0.2 deg; compare with "shorter");
 * "same_film": the same height with the diameter that gives the data pattern's effective
   H^3 a(h) at the data's steady minimum clearance: the film under the trailing pad matched
   locally rather than the whole flight (what the trailing pad sees when it crosses a
@@ -132,6 +134,8 @@ def main():
     cases = {"different": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": servo}],
              "shorter": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg / 10, "pattern": servo}],
              "same": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": same}],
+             "same_shorter": [{"wedge_deg": args.data_deg, "pattern": data},
+                              {"wedge_deg": args.servo_deg / 10, "pattern": same}],
              "same_film": [{"wedge_deg": args.data_deg, "pattern": data}, {"wedge_deg": args.servo_deg, "pattern": film}]}
     for name, zones in cases.items():
         res = run(args.grid, args.dt_us, args.duration_us, zones, out / name)

@@ -67,15 +67,24 @@ def _recorded_clock_messages(bag) -> int:
                if t["topic_metadata"]["name"].endswith("/clock"))
 
 
-def wait_for_steps(bag, steps=2, timeout_s=60):
+def wait_for_steps(bag, run, steps=2, timeout_s=60):
     """Wait until closed splits hold ``steps`` steps beyond t = 0 (a kill before then leaves
-    a bag with no step to check)."""
+    a bag with no step to check). If ``run`` (its Popen) ends first, or the time runs out,
+    fail with what it printed (the run is killed then), not only "no step"."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         if _recorded_clock_messages(bag) > steps:
             return
+        if run.poll() is not None:
+            break
         time.sleep(0.1)
-    raise AssertionError("the run never recorded a step")
+    ended = run.poll()
+    if ended is None:
+        run.kill()
+    out, err = run.communicate()
+    what = f"ended with exit code {ended}" if ended is not None else f"recorded no step in {timeout_s} s (killed)"
+    raise AssertionError(f"the run {what}; {_recorded_clock_messages(bag)} /clock messages in closed splits; "
+                         f"stdout: {out[-1000:]!r}; stderr: {err[-3000:]}")
 
 
 def finish(run, timeout_s=60):
@@ -98,7 +107,7 @@ def test_dead_or_stalled_node_stops_the_run_naming_it(tmp_path, node, sig):
     pids = {}
     try:
         pids = node_pids(namespace)
-        wait_for_steps(bag)
+        wait_for_steps(bag, run)
         os.kill(pids[node], sig)
         t_fault = time.monotonic()
         result, err = finish(run)
@@ -168,7 +177,7 @@ def test_killed_air_bearing_solver_stops_the_coupled_run_naming_it(tmp_path):
     pids = {}
     try:
         pids = {node: pid_of(node, namespace) for node in NODES + ("air_bearing_solver",)}
-        wait_for_steps(bag)
+        wait_for_steps(bag, run)
         os.kill(pids["air_bearing_solver"], signal.SIGKILL)
         t_fault = time.monotonic()
         result, err = finish(run)

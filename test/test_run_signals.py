@@ -21,7 +21,7 @@ def test_signal_stops_every_node_and_closes_the_bag(tmp_path, sigs):
     bag = tmp_path / "run" / "bag"
     run = start_run(tmp_path / "run", namespace)
     pids = node_pids(namespace)
-    wait_for_steps(bag)
+    wait_for_steps(bag, run)
     for sig in sigs:
         run.send_signal(sig)
         time.sleep(0.3)
@@ -52,7 +52,7 @@ def test_sigint_in_the_single_layout_stops_cleanly_with_a_summary(tmp_path):
                             "--bag", tmp_path / "run", "--json", "--set", "lockstep_clock.duration_ms=1000",
                             "--set", "bag_recorder.split_max_wall_s=0.5"], cwd=ROOT, env=cli_env(),
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL)
-    wait_for_steps(tmp_path / "run" / "bag")
+    wait_for_steps(tmp_path / "run" / "bag", run)
     run.send_signal(signal.SIGINT)
     result, err = finish(run)
     assert run.returncode == 130, err[-3000:]
@@ -69,7 +69,7 @@ def test_killed_launcher_leaves_no_node_behind(tmp_path):
     bag = tmp_path / "run" / "bag"
     run = start_run(tmp_path / "run", namespace)
     pids = node_pids(namespace)
-    wait_for_steps(bag)
+    wait_for_steps(bag, run)
     run.kill()
     run.communicate()
     deadline = time.monotonic() + 15.0

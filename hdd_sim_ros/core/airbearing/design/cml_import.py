@@ -46,8 +46,11 @@ Remaining modelling differences from CML Air (what a user comparing numbers must
    the gap at the grid. Converged results agree; single grids differ by their errors.
 3. Fukui-Kaneko flow factor: this solver's fit (:mod:`..reynolds.flow_factor`, within
    0.83 % of a linearized-BGK solution), not CML's table.
-4. shear force: Couette mu U / (h + 2 lambda) plus Poiseuille -h/2 grad p at the nodes,
-   summed over the control volumes (:class:`..steady.balance.ForceBalance`).
+4. shear force: Couette mu U / (h + 2 lambda) at the nodes, summed over the control
+   volumes, plus Poiseuille -h/2 grad p integrated exactly along each face's node-to-node
+   strips ((p_b - p_a) int h^-2 / int h^-3, :class:`..steady.balance.ForceBalance`). CML
+   sums the same two terms over its faces; how it forms h and dp/dx there is not known
+   here (measured from outside only).
 5. wall profiles: the rule of :mod:`.geometry` (a wall descends to the level around its
    rail and a deeper etch removes it) is ours; the format note does not state CML's.
 6. the equilibrium tolerance ``emax`` is used as this solver's relative force/moment
