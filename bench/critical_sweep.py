@@ -60,9 +60,9 @@ def run_once(scenario, settle_ms, workers):
         cluster.close()
     outcomes = [p.records[-1]["outcome"] if p.records else "error" for p in points]
     return {"workers": workers, "probes": stats.run, "errors": stats.errors, "wall_s": stats.wall_s,
-            "probes_per_hour": stats.probes_per_hour,
-            "mean_probe_s": sum(stats.probe_wall_s) / max(1, len(stats.probe_wall_s)), "outcomes": outcomes,
-            "occupancy": sum(stats.probe_wall_s) / (stats.wall_s * workers) if stats.wall_s else 0.0}
+            "probes_per_hour": stats.tasks_per_hour,
+            "mean_probe_s": sum(stats.task_wall_s) / max(1, len(stats.task_wall_s)), "outcomes": outcomes,
+            "occupancy": sum(stats.task_wall_s) / (stats.wall_s * workers) if stats.wall_s else 0.0}
 
 
 def main(argv=None):

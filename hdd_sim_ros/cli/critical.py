@@ -208,7 +208,7 @@ def main(args):
     result = {"scenario": str(args.scenario), "variants": [v[0] for v in variants], "tolerance_g": args.tolerance_g,
               "layout": args.layout, "workers": workers, "points": summaries, "probes_run": stats.run,
               "probes_from_store": stats.from_store, "probe_errors": stats.errors,
-              "wall_time_s": time.monotonic() - wall0, "probes_per_hour": stats.probes_per_hour,
+              "wall_time_s": time.monotonic() - wall0, "probes_per_hour": stats.tasks_per_hour,
               "store": str(store.path), "out": str(out_dir)}
     if args.plots is not None:
         result["plot"] = str(write_critical_plot(summaries, Path(args.plots or out_dir)))
@@ -218,7 +218,7 @@ def main(args):
     else:
         print("\n".join(table_lines(summaries)))
         print(f"{stats.run} probes run, {stats.from_store} from the store, {stats.errors} errors, "
-              f"{result['wall_time_s']:.1f} s ({stats.probes_per_hour:.0f} probes per hour); {out_dir / 'critical.json'}")
+              f"{result['wall_time_s']:.1f} s ({stats.tasks_per_hour:.0f} probes per hour); {out_dir / 'critical.json'}")
         if "plot" in result:
             print(f"plot {result['plot']}")
     failed = [p for p in summaries if p["status"] == "error"]

@@ -22,10 +22,11 @@ both share) and :mod:`.stability_map` (a design per task, stored as it finishes;
 stability``, hdd_sim_ros/cli/stability.py).
 """
 from hdd_sim_ros.sweep.bisection import CriticalSearch, SearchOptions
-from hdd_sim_ros.sweep.engine import DomainPool, Point, SweepSettings, SweepStats, make_point, point_summary, run_sweep
+from hdd_sim_ros.sweep.engine import DomainPool, Point, SweepSettings, make_point, point_summary, run_sweep
 from hdd_sim_ros.sweep.probe import PROBE_KEYS, ProbeSpec, probe_duration_ms, probe_scenario, run_probe
 from hdd_sim_ros.sweep.report import PLOT_NAME, table_lines, write_critical_plot
 from hdd_sim_ros.sweep.store import ResultStore, probe_key, scenario_hash
+from hdd_sim_ros.sweep.tasks import SweepStats
 
 __all__ = ["CriticalSearch", "SearchOptions", "DomainPool", "Point", "SweepSettings", "SweepStats", "make_point",
            "point_summary", "run_sweep", "PROBE_KEYS", "ProbeSpec", "probe_duration_ms", "probe_scenario",

@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 from hdd_sim_ros.sweep.bisection import CriticalSearch, SearchOptions
 from hdd_sim_ros.sweep.probe import ProbeSpec, run_probe
 from hdd_sim_ros.sweep.store import ResultStore, probe_key
-from hdd_sim_ros.sweep.tasks import TaskRunner
+from hdd_sim_ros.sweep.tasks import SweepStats, TaskRunner
 
-__all__ = ["Point", "SweepSettings", "SweepStats", "run_sweep", "DomainPool", "point_summary"]
+__all__ = ["Point", "SweepSettings", "run_sweep", "DomainPool", "point_summary"]
 
 DOMAIN_RANGE = range(1, 102)
 """ROS_DOMAIN_IDs given to probes (0..101 are the ids every platform's DDS ports allow)."""
@@ -64,21 +64,6 @@ class SweepSettings:
     run_id: str = ""
 
 
-@dataclass
-class SweepStats:
-    """Counts of a sweep run: probes run here, answered by the store, errored; wall time."""
-
-    run: int = 0
-    from_store: int = 0
-    errors: int = 0
-    wall_s: float = 0.0
-    probe_wall_s: list = field(default_factory=list)
-
-    @property
-    def probes_per_hour(self) -> float:
-        return 3600.0 * self.run / self.wall_s if self.wall_s > 0 else 0.0
-
-
 class DomainPool:
     """ROS_DOMAIN_IDs for the probes in flight: none is held by two of them at once (while
     fewer than ``len(DOMAIN_RANGE)`` are in flight), offset by ``seed`` (the sweep's pid) so
@@ -105,9 +90,9 @@ class DomainPool:
 
 def _eta_text(points, stats, running, slots) -> str:
     remaining = sum(p.search.remaining_estimate() for p in points)
-    if not stats.probe_wall_s:
+    mean = stats.mean_task_s
+    if mean is None:
         return "ETA n/a (no probe finished yet)"
-    mean = sum(stats.probe_wall_s) / len(stats.probe_wall_s)
     eta = mean * max(remaining, running) / max(1, min(slots, max(1, remaining)))
     return f"ETA ~{eta / 60:.1f} min (~{remaining} probes left, {mean:.0f} s each)"
 
@@ -192,7 +177,7 @@ def run_sweep(client, points, store: ResultStore, settings: SweepSettings, probe
             return
         stats.run += 1
         if record.get("wall_s"):
-            stats.probe_wall_s.append(float(record["wall_s"]))
+            stats.task_wall_s.append(float(record["wall_s"]))
         _record_outcome(point, record)
         advance(point)
 

@@ -23,14 +23,14 @@ import json
 import os
 import sys
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
 from hdd_sim_ros.core.airbearing.dynamics.stability import PatternDesign, TapSettings, assess_design
 from hdd_sim_ros.sweep.store import ResultStore
-from hdd_sim_ros.sweep.tasks import TaskRunner
+from hdd_sim_ros.sweep.tasks import SweepStats, TaskRunner
 from hdd_sim_ros.units import M_PER_NM
 
-__all__ = ["DesignTask", "MapStats", "case_hash", "design_key", "design_record", "run_design", "run_map"]
+__all__ = ["DesignTask", "case_hash", "design_key", "design_record", "run_design", "run_map"]
 
 
 @dataclass(frozen=True)
@@ -42,17 +42,6 @@ class DesignTask:
     settings: TapSettings
     method: str
     key: str
-
-
-@dataclass
-class MapStats:
-    """Designs run here, answered by the store, errored; wall time and each task's wall time."""
-
-    run: int = 0
-    from_store: int = 0
-    errors: int = 0
-    wall_s: float = 0.0
-    task_wall_s: list = field(default_factory=list)
 
 
 def case_hash(case_dict: dict, settings: TapSettings) -> str:
@@ -101,19 +90,19 @@ def run_design(task: DesignTask) -> dict:
     return {**base, **record, "outcome": "ok", "wall_s": time.perf_counter() - t0, "pid": os.getpid()}
 
 
-def _eta(stats: MapStats, left: int, slots: int) -> str:
-    if not stats.task_wall_s:
+def _eta(stats: SweepStats, left: int, slots: int) -> str:
+    mean = stats.mean_task_s
+    if mean is None:
         return "ETA n/a (no design finished yet)"
-    mean = sum(stats.task_wall_s) / len(stats.task_wall_s)
     return f"ETA ~{mean * left / max(1, min(slots, left)) / 60:.1f} min ({mean:.0f} s a design)"
 
 
 def run_map(client, tasks, store: ResultStore, retries: int = 1, task=run_design, progress=sys.stderr,
             run_id: str = ""):
-    """Every design's record, in the order of ``tasks`` (module docstring); returns (records, MapStats).
+    """Every design's record, in the order of ``tasks`` (module docstring); returns (records, SweepStats).
 
     ``task``: the task function, ``DesignTask -> record`` (tests pass a stand-in)."""
-    stats = MapStats()
+    stats = SweepStats()
     wall0 = time.monotonic()
     run_id = run_id or f"stab_{os.getpid()}"
     records = {}

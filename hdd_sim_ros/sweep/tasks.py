@@ -9,9 +9,30 @@ handed back, not raised.
 """
 from __future__ import annotations
 
-__all__ = ["TaskRunner", "Finished"]
+__all__ = ["TaskRunner", "Finished", "SweepStats"]
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+
+@dataclass
+class SweepStats:
+    """Counts of a sweep run (critical-shock probes, stability-map designs): tasks run here,
+    answered by the store, errored; the wall time and each finished task's own wall time."""
+
+    run: int = 0
+    from_store: int = 0
+    errors: int = 0
+    wall_s: float = 0.0
+    task_wall_s: list = field(default_factory=list)
+
+    @property
+    def tasks_per_hour(self) -> float:
+        return 3600.0 * self.run / self.wall_s if self.wall_s > 0 else 0.0
+
+    @property
+    def mean_task_s(self) -> float | None:
+        """Mean wall time of the finished tasks (None before the first)."""
+        return sum(self.task_wall_s) / len(self.task_wall_s) if self.task_wall_s else None
 
 
 @dataclass(frozen=True)
