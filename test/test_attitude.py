@@ -225,3 +225,23 @@ def test_shear_moment_of_the_design_file_raises_fh_by_about_one_and_a_half_perce
     assert r_on.converged and r_off.converged
     assert 0.010 < r_on.fh_m / r_off.fh_m - 1.0 < 0.020
     assert r_on.pitch_rad < r_off.pitch_rad
+
+
+@pytest.mark.slow
+def test_the_default_femto_flight_ends_promptly_at_the_limiter_stall():
+    """The femto's own settings (the accurate preset: 193 x 193 graded, tvd; 7200 rpm) sit
+    where the tvd limiter's kink stops Newton: fresh steps damped to 1/2, pressure updates
+    halving from 2e-4 to 3e-6 over 16 fresh LUs and then stuck. Before the end-game
+    (coupled_newton.LIMITER_STEPS) the coupled Newton gave up and the attitude Newton's
+    Reynolds solves each ran 60 LU iterations (minutes). Now: converged, saying so, in a
+    few iterations, FH within 1e-5 relative of the value the 16 more steps reached
+    (10.6333 nm)."""
+    from hdd_sim_ros.core.airbearing.reynolds.equation import LIMITER_STALL
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case
+    from conftest import ROOT
+    r = fly_case(load_case(slider=ROOT / "config/sliders/femto_multidepth.yaml"))
+    assert r.converged, r.message
+    assert r.iterations <= 15, r.iterations
+    assert r.fh_m * 1e9 == pytest.approx(10.6333, rel=1e-5)
+    if "stall" in r.message:
+        assert f"< {LIMITER_STALL:g}" in r.message

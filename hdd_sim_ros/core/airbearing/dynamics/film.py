@@ -135,9 +135,10 @@ class TransientFilm:
         self.theta_s = np.array([steady.fh_m, steady.pitch_rad, steady.roll_rad])
         P0 = (steady.pressure_pa / conditions.air.ambient_pa).ravel()
         self.setup = build_setup(geometry, conditions, grid, float(self.theta_s[0]), velocity=velocity, scheme=scheme)
-        self.balance = ForceBalance(self.setup, conditions, geometry, forces, shear_moment, velocity)
         self.reynolds = TransientReynolds(self.setup, conditions.omega_rad_s, self.theta_s, P0,
                                           gap_floor_m=gap_floor_m)
+        self.balance = ForceBalance(self.setup, conditions, geometry, forces, shear_moment, velocity,
+                                    floor=self.reynolds.floor)
         self.R = generalized_load_map(grid.length_m, grid.width_m, self.balance.xlp, self.balance.ylp)
         self.forces = forces
         self.gw = forces is not None and bool(getattr(forces, "contact", False))

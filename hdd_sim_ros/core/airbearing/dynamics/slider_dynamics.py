@@ -177,8 +177,9 @@ class SliderDynamics:
             P0 = None   # the steady pressure at that attitude (no force balance)
         self.setup = build_setup(geometry, conditions, grid, float(theta_s[0]), velocity=velocity, scheme=scheme)
         check_pattern(conditions, float(np.min(self.setup.sampling.cv_gap_m(*theta_s))), geometry)
-        self.balance = ForceBalance(self.setup, conditions, geometry, forces, None, velocity)
         self.reynolds = TransientReynolds(self.setup, conditions.omega_rad_s, theta_s, P0)
+        self.balance = ForceBalance(self.setup, conditions, geometry, forces, None, velocity,
+                                    floor=self.reynolds.floor)
         L, W = grid.length_m, grid.width_m
         xlp, ylp = self.balance.xlp, self.balance.ylp
         # theta = T q: fh = h_lp - pitch (L - x_lp) + roll (y_lp - W/2)

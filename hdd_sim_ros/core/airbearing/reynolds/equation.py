@@ -502,6 +502,22 @@ class ReynoldsSolution:
     lu: object = field(default=None, repr=False)
 
 
+LIMITER_STALL = 1e-4
+"""A Newton solve whose updates stall below this max|dP| (the limiter of scheme "tvd"
+switching between iterates: its van Albada slope has a kink where two slopes change sign)
+is good to that level; callers may accept it, and say so (the transient film, the steady
+attitude Newtons). Above it a non-converged solve is a failure."""
+STALL_ITERATIONS = 4
+"""Damped Newton steps in a row below LIMITER_STALL after which :func:`solve_reynolds`
+stops (not converged, ``max_update`` below LIMITER_STALL) instead of running to max_iter:
+Newton in its quadratic range takes full steps."""
+
+
+def settled(sol) -> bool:
+    """A solution converged, or stalled by the limiter below :data:`LIMITER_STALL`."""
+    return bool(sol.converged or (np.isfinite(sol.max_update) and sol.max_update < LIMITER_STALL))
+
+
 def solve_reynolds(setup: ReynoldsSetup, coeffs: FaceCoefficients, P0=None, *,
                    tol: float = 1e-9, max_iter: int = 60, storage: Storage | None = None,
                    permc_spec: str = "MMD_AT_PLUS_A") -> ReynoldsSolution:
@@ -518,6 +534,7 @@ def solve_reynolds(setup: ReynoldsSetup, coeffs: FaceCoefficients, P0=None, *,
     R, Jm = residual_and_jacobian(setup, coeffs, P, storage)
     rn = _norm(R)
     lu, du = None, np.inf
+    stalled = 0
     for it in range(1, max_iter + 1):
         lu, dP = factor_solve(Jm, R, permc_spec)
         du = float(np.max(np.abs(dP)))
@@ -537,10 +554,13 @@ def solve_reynolds(setup: ReynoldsSetup, coeffs: FaceCoefficients, P0=None, *,
             return ReynoldsSolution(P, it, True, du, _norm(R), lu)
         R, Jm = residual_and_jacobian(setup, coeffs, P, storage)
         rn = _norm(R)
+        stalled = stalled + 1 if (alpha < 1.0 and du < LIMITER_STALL) else 0
+        if stalled >= STALL_ITERATIONS:   # the limiter's kink: more iterations only creep
+            return ReynoldsSolution(P, it, False, du, float(rn), lu)
     return ReynoldsSolution(P, max_iter, False, du, float(rn), lu)
 
 
 __all__ = ["ReynoldsSetup", "FaceCoefficients", "Storage", "ReynoldsSolution",
            "face_coefficients", "residual_and_jacobian", "residual_theta_derivative",
-           "solve_reynolds", "squeeze_storage", "tvd_face_value", "SCHEMES",
+           "solve_reynolds", "squeeze_storage", "tvd_face_value", "SCHEMES", "LIMITER_STALL", "settled",
            "power_law"]

@@ -216,6 +216,12 @@ class FlooredFaces:
         sampling = dataclasses.replace(s, grid=dataclasses.replace(s.grid, faces="exact"), xq=self.xq, yq=self.yq)
         self.proxy = dataclasses.replace(self.setup, sampling=sampling)
 
+    def floored_setup(self):
+        """The setup whose face integrals are the floored exact ones (built on first use)."""
+        if self.proxy is None:
+            self._build()
+        return self.proxy
+
     def lowest_gap_m(self, theta) -> float:
         """The smallest gap (m) of the face pieces and CV sub-points at ``theta`` (the
         floor acts when it is below ``floor_m``)."""
@@ -229,9 +235,7 @@ class FlooredFaces:
         """Face coefficients on the floored gap at ``theta`` (with their attitude
         derivatives) and d(H_cv)/d(fh, pitch, roll), (3, ny*nx), of the floored CV gap."""
         fh, pitch, roll = (float(v) for v in theta)
-        if self.proxy is None:
-            self._build()
-        c = face_coefficients(self.proxy, fh, pitch, roll, derivatives=True)
+        c = face_coefficients(self.floored_setup(), fh, pitch, roll, derivatives=True)
         s = self.setup.sampling
         g = s.grid
         h = s.cv_gap_m(fh, pitch, roll)

@@ -46,7 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hdd_sim_ros.core.airbearing.reynolds.equation import (FaceCoefficients, ReynoldsSetup, ReynoldsSolution, Storage, factor_solve, face_coefficients,
+from hdd_sim_ros.core.airbearing.reynolds.equation import (LIMITER_STALL, FaceCoefficients, ReynoldsSetup, ReynoldsSolution, Storage, factor_solve, face_coefficients,
                        residual_and_jacobian, residual_theta_derivative, solve_reynolds, squeeze_storage)
 from hdd_sim_ros.core.airbearing.reynolds.gap_floor import GAP_FLOOR_M, FlooredFaces
 
@@ -56,9 +56,6 @@ from the last exactly evaluated attitude takes the face coefficients from their 
 Taylor expansion there (relative error ~ TAYLOR_LIMIT^2): the later Newton trials of a
 dynamic step, which halves the cost of the exact face integrals per step."""
 
-LIMITER_STALL = 1e-4
-"""A Newton solve that stalls with max|dP| below this (the limiter of scheme "tvd" switching
-between iterates) is accepted; above it the step fails with a message."""
 
 CHORD_MAX_ITER = 8
 CHORD_RATE = 0.3

@@ -72,8 +72,9 @@ from hdd_sim_ros.core.airbearing.reynolds.flow_factor import SQRT_PI  # noqa: F4
 from hdd_sim_ros.core.airbearing.reynolds.grid import (Grid, geometry_features, make_grid, merge_features,
                                                       pressure_features, sample_gap)
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance, LevelProblem, LevelResult
-from hdd_sim_ros.core.airbearing.steady.coupled_newton import fly_coupled, min_gap, pressure_weights, sensitivities
-from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup, face_coefficients, solve_reynolds
+from hdd_sim_ros.core.airbearing.steady.coupled_newton import (fly_coupled, limiter_stall_message, min_gap,
+                                                              pressure_weights, sensitivities)
+from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup, face_coefficients, settled, solve_reynolds
 
 log = logging.getLogger(__name__)
 
@@ -182,9 +183,9 @@ def fly_attitude_newton(problem: LevelProblem, theta, P) -> LevelResult:
     it = 0
     trust = np.array([np.inf, 50e-6 + abs(theta[1]), 50e-6 + abs(theta[2])])
     while it < max_iter:
-        if sol.converged and np.all(np.abs(f[:nun]) < tol):
+        if settled(sol) and np.all(np.abs(f[:nun]) < tol):
             Jac = jacobian(theta, sol)
-            return LevelResult(theta, sol.P, it, True, "converged", Jac)
+            return LevelResult(theta, sol.P, it, True, "converged" if sol.converged else limiter_stall_message(sol.max_update), Jac)
         it += 1
         Jac = jacobian(theta, sol)
         try:
@@ -212,7 +213,7 @@ def fly_attitude_newton(problem: LevelProblem, theta, P) -> LevelResult:
             except ValueError:
                 step *= 0.5
                 continue
-            if soln.converged and np.linalg.norm(fn[:nun]) < np.linalg.norm(f[:nun]) * (1 + 1e-9) \
+            if settled(soln) and np.linalg.norm(fn[:nun]) < np.linalg.norm(f[:nun]) * (1 + 1e-9) \
                     or np.linalg.norm(fn[:nun]) < tol:
                 accepted = True
                 break

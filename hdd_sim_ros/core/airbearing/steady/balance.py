@@ -26,10 +26,13 @@ class ForceBalance:
 
     ``shear_moment`` None takes ``conditions.shear_moment`` (the loaded case's choice:
     ``operating.shear_moment`` of a design file, on for a CML import); True/False overrides it.
+    ``floor``: the gap floor of a time-dependent film (:class:`.gap_floor.FlooredFaces`),
+    whose floored face integrals the Poiseuille shear then takes at and past contact.
     """
 
-    def __init__(self, setup, conditions, geometry, forces, shear_moment, velocity):
+    def __init__(self, setup, conditions, geometry, forces, shear_moment, velocity, floor=None):
         g = setup.sampling.grid
+        self.floor = floor   # a time-dependent film's gap floor (:class:`.gap_floor.FlooredFaces`) or None
         if shear_moment is None:
             shear_moment = bool(getattr(conditions, "shear_moment", False))
         self.setup, self.c, self.forces, self.shear = setup, conditions, forces, shear_moment
@@ -164,9 +167,13 @@ class ForceBalance:
             d = theta - b[0]
             if abs(d[0]) + abs(d[1]) * g.length_m + abs(d[2]) * g.width_m < TAYLOR_LIMIT * self.setup.h_ref_m:
                 return (b[1] + np.tensordot(d, b[3], axes=1), b[2] + np.tensordot(d, b[4], axes=1), b[3], b[4])
+        setup = self.setup
+        f = self.floor
+        if f is not None and f.lowest_gap_m(theta) < f.floor_m:   # at contact: the film's floored gap
+            setup = f.floored_setup()
         if not derivatives:
-            return (*smooth_mean_gaps(self.setup, *theta), None, None)
-        hcx, hcy, dhcx, dhcy = smooth_mean_gaps(self.setup, *theta, derivatives=True)
+            return (*smooth_mean_gaps(setup, *theta), None, None)
+        hcx, hcy, dhcx, dhcy = smooth_mean_gaps(setup, *theta, derivatives=True)
         self._gap_base = (theta.copy(), hcx, hcy, dhcx, dhcy)
         return hcx, hcy, dhcx, dhcy
 

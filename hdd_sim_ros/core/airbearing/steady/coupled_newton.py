@@ -21,8 +21,8 @@ import math
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from hdd_sim_ros.core.airbearing.reynolds.equation import (face_coefficients, factor_solve, residual_and_jacobian,
-                                                         residual_theta_derivative)
+from hdd_sim_ros.core.airbearing.reynolds.equation import (LIMITER_STALL, face_coefficients, factor_solve,
+                                                         residual_and_jacobian, residual_theta_derivative)
 from hdd_sim_ros.core.airbearing.steady.balance import LevelProblem, LevelResult
 
 log = logging.getLogger(__name__)
@@ -34,6 +34,13 @@ STALL_ALPHA = 0.05
 NEAR_REFRESH = 1e-3
 """A final level refreshes an LU formed farther away (first step >= this) once the
 pressure update drops below this: the last steps and the stiffness then use an accurate LU."""
+LIMITER_STEPS = 1
+"""Fresh Newton steps in a row damped although the balance holds and their pressure update
+is below LIMITER_STALL, after which the coupled Newton ends as converged to the tvd
+limiter's stall (femto, accurate 193 x 193 at 7200 rpm: each fresh step there was damped to
+1/2 with contraction 1/2, the update halving from 2e-4 to 3e-6 in 16 fresh steps, then
+stuck; the fallback attitude Newton took minutes, its Reynolds solves running to 60
+iterations). FH at the first such step and after 16: 10.6333 nm both."""
 KRYLOV_MAXITER = 15
 """GMRES iterations (each one LU solve) before the LU is refreshed instead: an LU with its
 sensitivities costs about 30 solves on 129..257 grids."""
@@ -192,7 +199,7 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
 
     lin, dP, dth, lin_du = linearise(theta, P, R, f)
     last = "fresh"   # how the current step was made: "fresh" LU, "chord" or "krylov"
-    stalls = 0
+    stalls = limiter = 0
     for it in range(1, max_iter + 1):
         if np.all(np.abs(f) < tol) and np.max(np.abs(dP)) < tol_p:
             P = P + dP
@@ -236,6 +243,14 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
             last = "fresh"
             continue
         theta, P, R, f = tn, Pn, Rn, fn
+        # balanced, and fresh Newton steps below LIMITER_STALL damped again and again: the
+        # tvd limiter's kink (its slopes switching between iterates), not a bad start;
+        # the pressure is good to that level (as the transient film accepts it)
+        limiter = limiter + 1 if (last == "fresh" and alpha < 1.0 and lin_du < LIMITER_STALL
+                                  and np.all(np.abs(f) < tol)) else 0
+        if limiter >= LIMITER_STEPS:
+            Jac = _stiffness(setup, bal, theta, P, lin.lu, nun) if stiffness else None
+            return LevelResult(theta, P, it, True, limiter_stall_message(lin_du), Jac)
         # a fresh Newton step cut to a sliver, twice running: the start is too far for
         # the coupled linearisation (the caller has better remedies than crawling on)
         stalls = stalls + 1 if last == "fresh" and alpha < STALL_ALPHA else 0
@@ -287,6 +302,12 @@ def _stiffness(setup, bal, theta, P, lu, nun):
     Jac = np.zeros((3, 3))
     Jac[:, :nun] = Dd - pressure_weights(bal, P, theta) @ X
     return Jac
+
+
+def limiter_stall_message(update) -> str:
+    """The ``message`` of a level that ended at the tvd limiter's stall."""
+    return (f"converged to the tvd limiter's stall (last pressure update {update:.1e} < {LIMITER_STALL:g}: "
+            "the limiter's kink stops Newton above the Reynolds tolerance)")
 
 
 def pressure_weights(bal, P, theta):
