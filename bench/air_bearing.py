@@ -144,7 +144,7 @@ def study(name, case, grids, repeat, options):
 
 
 LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "513,2,0.02,pressure"],
-               "tfc3 (CML)": ["257,3,0.02,pressure", "1025,5,0.02,pressure+geometry"],
+               "tfc3 (CML)": ["257,1,0.02,pressure+geometry", "513,2,0.02,pressure+geometry"],
                "pico_island": ["257,3,0.05,pressure", "513,4,0.05,pressure"]}
 """Default local-mesh settings of ``--compare`` per design."""
 

@@ -3,7 +3,8 @@
 
 A case that names no solver settings gets the ``accurate`` preset
 (:data:`~.slider_file.SOLVER_PRESETS`: the pressure-adapted graded family with the tvd
-flux at 193 x 193, within 0.5 % of the grid-converged FH and load); ``solver.preset: fast``
+flux at 193 x 193: within 0.5 % of the grid-converged FH and load on designs whose rail edges
+follow the grid, 3.4 % low on tfc3, README); ``solver.preset: fast``
 or ``coarse`` give the quick settings by name, and any key the case gives wins over its
 preset. The physics options (shear moment, slip, ...) travel on ``case.conditions``.
 """
