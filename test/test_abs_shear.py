@@ -78,9 +78,7 @@ def test_shear_derivatives_are_exact():
         tp, tm = theta.copy(), theta.copy()
         tp[k] += steps[k]
         tm[k] -= steps[k]
-        bal._gap_base = None   # differences far apart: exact integrals at each point
-        fp = np.array(bal.shear_force(P, tp))
-        bal._gap_base = None
+        fp = np.array(bal.shear_force(P, tp))   # steps far beyond the Taylor radius: exact
         fm = np.array(bal.shear_force(P, tm))
         np.testing.assert_allclose(d[:, k], (fp - fm) / (2 * steps[k]), rtol=1e-4,
                                    atol=1e-6 * np.abs(d).max())

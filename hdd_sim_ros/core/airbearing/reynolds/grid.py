@@ -425,6 +425,15 @@ class GapSampling:
         object.__setattr__(self, "_integrals_last", (key, derivatives, out))
         return out
 
+    def last_face_integrals(self, h_ref_m):
+        """(theta (3,), the 8 arrays of ``face_integrals(..., derivatives=True)``) of the last
+        call, if it had derivatives at this ``h_ref_m``; else None (a Taylor base for the
+        loads, as the transient film's coefficients use one)."""
+        memo = getattr(self, "_integrals_last", None)
+        if memo is None or not memo[1] or memo[0][3] != float(h_ref_m):
+            return None
+        return np.array(memo[0][:3]), memo[2]
+
     def plane(self, ax, ay, fh_m, pitch_rad, roll_rad):
         """Plane part of the gap fh + pitch*ax - roll*ay for 4-D sample layouts (m)."""
         return fh_m + pitch_rad * ax[None, None] - roll_rad * ay[:, :, None, None]

@@ -12,7 +12,7 @@ import scipy.sparse as sp
 
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
 from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup
-from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import smooth_mean_gaps
+from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import smooth_mean_gaps, uses_exact_faces
 from hdd_sim_ros.core.airbearing.reynolds.transient import TAYLOR_LIMIT
 
 __all__ = ["ForceBalance", "LevelProblem", "LevelResult"]
@@ -68,7 +68,6 @@ class ForceBalance:
             self._pois_x = c * (yn - ys)[:, None] * np.ones((1, g.nx - 1))
             self._pois_y = c * (xe - xw)[None, :] * np.ones((max(g.ny - 1, 0), 1))
             self._diff_x, self._diff_y = _node_differences(g.ny, g.nx)
-            self._gap_base = None   # (theta, hcx, hcy, dhcx, dhcy) of the last exact derivatives
 
     def loads(self, P, theta):
         """(3,) (F, M_pitch, M_roll) in N, N m, N m."""
@@ -157,25 +156,25 @@ class ForceBalance:
 
     def _mean_gaps(self, theta, derivatives=False):
         """(hcx, hcy, dhcx, dhcy) of :func:`.face_coefficients.smooth_mean_gaps` at
-        ``theta``: the Taylor expansion about the last exact derivatives when ``theta`` moves
-        the gap at the slider's ends by less than TAYLOR_LIMIT h_ref (as the transient film's
-        coefficients: a time step's later Newton trials), else exact (the d's None unless
-        ``derivatives``; exact ones become the new base)."""
+        ``theta`` (at contact on the film's floored gap): the Taylor expansion about the last
+        exact face integrals with derivatives (the Reynolds coefficients' own, on the
+        sampling) when ``theta`` moves the gap at the slider's ends by less than
+        TAYLOR_LIMIT h_ref from them, as the transient film's coefficients do (a time step's
+        later Newton trials); else exact (the d's None unless ``derivatives``)."""
         theta = np.asarray(theta, float)
-        b, g = self._gap_base, self.g
-        if b is not None:
-            d = theta - b[0]
-            if abs(d[0]) + abs(d[1]) * g.length_m + abs(d[2]) * g.width_m < TAYLOR_LIMIT * self.setup.h_ref_m:
-                return (b[1] + np.tensordot(d, b[3], axes=1), b[2] + np.tensordot(d, b[4], axes=1), b[3], b[4])
-        setup = self.setup
-        f = self.floor
+        setup, f, g = self.setup, self.floor, self.g
         if f is not None and f.lowest_gap_m(theta) < f.floor_m:   # at contact: the film's floored gap
             setup = f.floored_setup()
+        s = setup.sampling
+        last = s.last_face_integrals(setup.h_ref_m) if uses_exact_faces(s) else None
+        if last is not None:
+            d = theta - last[0]
+            if abs(d[0]) + abs(d[1]) * g.length_m + abs(d[2]) * g.width_m < TAYLOR_LIMIT * setup.h_ref_m:
+                _g3x, hcx, _g3y, hcy, _dgx, dhcx, _dgy, dhcy = last[1]
+                return hcx + np.tensordot(d, dhcx, axes=1), hcy + np.tensordot(d, dhcy, axes=1), dhcx, dhcy
         if not derivatives:
             return (*smooth_mean_gaps(setup, *theta), None, None)
-        hcx, hcy, dhcx, dhcy = smooth_mean_gaps(setup, *theta, derivatives=True)
-        self._gap_base = (theta.copy(), hcx, hcy, dhcx, dhcy)
-        return hcx, hcy, dhcx, dhcy
+        return smooth_mean_gaps(setup, *theta, derivatives=True)
 
 
 def _node_differences(ny, nx):
