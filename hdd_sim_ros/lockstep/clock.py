@@ -13,7 +13,8 @@ One step (DESIGN.md, dissertation Fig. 2.16):
    asked for (e.g. a tenth near contact, dissertation section 2.5): the clock alone decides.
 
 Waiting is bounded: at start for ``start_timeout_s`` (then an error naming who is missing),
-during a step for ``step_timeout_s`` (then an error naming who stalled).
+during a step for ``step_timeout_s`` (then an error naming who stalled); the first step,
+which also runs the participants' start-up, for the longer of the two.
 
 The recorder (``recorder``, when set) is part of the handshake: it acknowledges the last step
 it has written on every per-step topic (status ``recorded``); the clock starts step n+1 only
@@ -269,11 +270,16 @@ class LockstepClock:
                 def failed(keys=keys):   # an error ends the wait: the failed one's peers may wait on it
                     return [self._reports[k] for k in keys if k in self._reports
                             and self._reports[k].status == proto.ERROR]
-                if not self._wait(lambda keys=keys: all(k in self._reports for k in keys) or failed(),
-                                  self.config.step_timeout_s):
+                # the first step also runs every participant's start-up (``prepare``: the
+                # steady flight, the drive model from its cache): it gets start_timeout_s if
+                # that is longer
+                limit = self.config.step_timeout_s
+                if step == 1:
+                    limit = max(limit, self.config.start_timeout_s)
+                if not self._wait(lambda keys=keys: all(k in self._reports for k in keys) or failed(), limit):
                     stalled = ", ".join(k[0] for k in keys if k not in self._reports)
                     raise RunFailed(f"step {step} (t = {t_next / NS_PER_S:.9g} s): no report within "
-                                    f"{self.config.step_timeout_s:g} s from: {stalled}", 4)
+                                    f"{limit:g} s from: {stalled}", 4)
                 errors = failed()
                 if errors:
                     text = "; ".join(f"{r.name}: {r.message}" for r in errors)
