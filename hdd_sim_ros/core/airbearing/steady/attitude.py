@@ -185,7 +185,8 @@ def fly_attitude_newton(problem: LevelProblem, theta, P) -> LevelResult:
     while it < max_iter:
         if settled(sol) and np.all(np.abs(f[:nun]) < tol):
             Jac = jacobian(theta, sol)
-            return LevelResult(theta, sol.P, it, True, "converged" if sol.converged else limiter_stall_message(sol.max_update), Jac)
+            message = "converged" if sol.converged else limiter_stall_message(sol.max_update)
+            return LevelResult(theta, sol.P, it, True, message, Jac)
         it += 1
         Jac = jacobian(theta, sol)
         try:

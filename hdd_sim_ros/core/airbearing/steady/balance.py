@@ -7,7 +7,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 import scipy.sparse as sp
 
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
@@ -144,10 +143,8 @@ class ForceBalance:
     def _poiseuille(self, P, theta, derivatives):
         """Poiseuille shear (Fx, Fy) (N) and, with ``derivatives``, its (2, 3) attitude
         derivative at fixed P (else None)."""
-        g = self.g
-        p = P.reshape(g.ny, g.nx)
-        wx = self._pois_x * np.diff(p, axis=1)
-        wy = self._pois_y * np.diff(p, axis=0)
+        wx = self._pois_x * (self._diff_x @ P).reshape(self._pois_x.shape)
+        wy = self._pois_y * (self._diff_y @ P).reshape(self._pois_y.shape)
         hcx, hcy, dhcx, dhcy = self._mean_gaps(theta, derivatives)
         force = (float(np.sum(wx * hcx)), float(np.sum(wy * hcy)))
         if not derivatives:

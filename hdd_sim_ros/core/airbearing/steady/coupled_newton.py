@@ -200,6 +200,7 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
     lin, dP, dth, lin_du = linearise(theta, P, R, f)
     last = "fresh"   # how the current step was made: "fresh" LU, "chord" or "krylov"
     stalls = limiter = 0
+    tvd = getattr(setup, "scheme", None) == "tvd"
     for it in range(1, max_iter + 1):
         if np.all(np.abs(f) < tol) and np.max(np.abs(dP)) < tol_p:
             P = P + dP
@@ -246,7 +247,7 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
         # balanced, and fresh Newton steps below LIMITER_STALL damped again and again: the
         # tvd limiter's kink (its slopes switching between iterates), not a bad start;
         # the pressure is good to that level (as the transient film accepts it)
-        limiter = limiter + 1 if (last == "fresh" and alpha < 1.0 and lin_du < LIMITER_STALL
+        limiter = limiter + 1 if (tvd and last == "fresh" and alpha < 1.0 and lin_du < LIMITER_STALL
                                   and np.all(np.abs(f) < tol)) else 0
         if limiter >= LIMITER_STEPS:
             Jac = _stiffness(setup, bal, theta, P, lin.lu, nun) if stiffness else None
