@@ -84,3 +84,28 @@ def client():
     yield c
     c.close()
     cluster.close()
+
+
+class StandInParticipant:
+    """An in-process lockstep participant for clock tests: reports each tick's attempt final
+    at once, or cut where ``cut(tick)`` says so (a stretch that needs small steps); counts the
+    attempts it saw."""
+
+    def __init__(self, bus, name, cut=None, dt_max_ns=0):
+        from hdd_sim_ros.lockstep import protocol as proto
+        self.proto, self.bus, self.name, self.cut, self.dt_max_ns = proto, bus, name, cut, dt_max_ns
+        self.attempts = 0
+        bus.subscribe(proto.TICK_TOPIC, proto.Int64MultiArray, self._on_tick)
+
+    def _on_tick(self, msg):
+        proto = self.proto
+        tick = proto.decode_tick(msg)
+        if tick.command == proto.CMD_STOP:
+            self.bus.publish(proto.REPORT_TOPIC, proto.encode_report(
+                proto.Report(self.name, tick.step, 0, tick.t_ns, proto.STOPPED)))
+            return
+        self.attempts += 1
+        status = proto.CUT if self.cut is not None and self.cut(tick) else proto.FINAL
+        self.bus.publish(proto.DATA_PREFIX + self.name, proto.encode_data(
+            tick, (), (), status=status, dt_max_ns=self.dt_max_ns))
+

@@ -5,7 +5,7 @@ import dataclasses
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
-from conftest import SCENARIO
+from conftest import SCENARIO, StandInParticipant
 from hdd_sim_ros import launcher
 from hdd_sim_ros import scenario as scn
 from hdd_sim_ros.bag import SplitBagWriter
@@ -128,29 +128,13 @@ def test_recorded_cdr_has_its_exact_size_for_every_message_of_a_run():
                                                               "sensor_msgs/msg/JointState")) == 4
 
 
-class _Echo:
-    """A participant that is final at once (in-process, for clock tests)."""
-
-    def __init__(self, bus):
-        self.bus = bus
-        bus.subscribe(proto.TICK_TOPIC, proto.Int64MultiArray, self._on_tick)
-
-    def _on_tick(self, msg):
-        tick = proto.decode_tick(msg)
-        if tick.command == proto.CMD_STOP:
-            self.bus.publish(proto.REPORT_TOPIC, proto.encode_report(
-                proto.Report("echo", tick.step, 0, tick.t_ns, proto.STOPPED)))
-        else:
-            self.bus.publish(proto.DATA_PREFIX + "echo", proto.encode_data(tick, (), ()))
-
-
 def _clock(recorded_up_to, steps=50, window=4):
     """A clock over a LocalBus with a recorder that acknowledges steps up to ``recorded_up_to``."""
     bus = LocalBus("/t")
     cfg = ClockConfig(("echo",), 1000, 1000 * steps, step_timeout_s=0.3, recorder="rec", record_window_steps=window,
                       progress_interval_s=100.0)
     clock = LockstepClock(bus, cfg)
-    _Echo(bus)
+    StandInParticipant(bus, "echo")
 
     def ack(msg):   # a tick of step n (or the stop after step n - 1): everything before is written
         step = min(recorded_up_to, int(msg.data[0]) - 1)

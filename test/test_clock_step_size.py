@@ -1,38 +1,18 @@
 """The clock's step size after a cut: a stretch that needs small steps starts each step from
 the size that converged and grows back by doubling (lockstep/clock.py, next_dt_ns), instead of
 retrying every step from the full dt (a near-contact crush took ~26 exchanges per step)."""
-from hdd_sim_ros.lockstep import protocol as proto
+from conftest import StandInParticipant
 from hdd_sim_ros.lockstep.bus import LocalBus
 from hdd_sim_ros.lockstep.clock import ClockConfig, LockstepClock, next_dt_ns
 from hdd_sim_ros.bag.completeness import step_times_ns
-
-
-class _Stiff:
-    """A participant that cuts any attempt longer than ``limit_ns`` whose end lies in
-    [t0_ns, t1_ns) (a stretch of the run that needs small steps); final otherwise."""
-
-    def __init__(self, bus, limit_ns, t0_ns, t1_ns, dt_max_ns=0):
-        self.bus, self.limit_ns, self.t0_ns, self.t1_ns, self.dt_max_ns = bus, limit_ns, t0_ns, t1_ns, dt_max_ns
-        self.attempts = 0
-        bus.subscribe(proto.TICK_TOPIC, proto.Int64MultiArray, self._on_tick)
-
-    def _on_tick(self, msg):
-        tick = proto.decode_tick(msg)
-        if tick.command == proto.CMD_STOP:
-            self.bus.publish(proto.REPORT_TOPIC, proto.encode_report(
-                proto.Report("stiff", tick.step, 0, tick.t_ns, proto.STOPPED)))
-            return
-        self.attempts += 1
-        stiff = self.t0_ns <= tick.t_ns < self.t1_ns and tick.dt_ns > self.limit_ns
-        self.bus.publish(proto.DATA_PREFIX + "stiff", proto.encode_data(
-            tick, (), (), status=proto.CUT if stiff else proto.FINAL, dt_max_ns=self.dt_max_ns))
 
 
 def _run(limit_ns=125, t0_ns=10_000, t1_ns=20_000, duration_ns=40_000):
     bus = LocalBus("/t")
     clock = LockstepClock(bus, ClockConfig(("stiff",), 1000, duration_ns, step_timeout_s=1.0,
                                            progress_interval_s=100.0))
-    stiff = _Stiff(bus, limit_ns, t0_ns, t1_ns)
+    # cuts any attempt longer than limit_ns whose end lies in [t0_ns, t1_ns)
+    stiff = StandInParticipant(bus, "stiff", cut=lambda tick: t0_ns <= tick.t_ns < t1_ns and tick.dt_ns > limit_ns)
     clock._ready.add("stiff")
     result = clock.run()
     assert result.ok, result.reason
