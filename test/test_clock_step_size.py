@@ -41,3 +41,32 @@ def test_next_dt_rule():
     assert next_dt_ns(1000, 500, False, True) == (1000, False)     # back at the base
     assert next_dt_ns(1000, 100, False, False, [100]) == (100, False)   # a dt_max request: as asked
     assert next_dt_ns(1000, 100, False, False) == (1000, False)    # ... and back at once when it lifts
+
+
+def test_each_finished_steps_clock_goes_out_before_the_next_tick():
+    """The next tick makes the participants publish the finished step's outputs; a clock killed
+    between its two publishes must leave no output newer than the bag's last /clock (CI saw an
+    output at 106 us over a last /clock of 105 us when the tick went first)."""
+    from hdd_sim_ros.lockstep import protocol as proto
+    bus = LocalBus("/t")
+    clock = LockstepClock(bus, ClockConfig(("stiff",), 1000, 5000, step_timeout_s=1.0, progress_interval_s=100.0))
+    StandInParticipant(bus, "stiff")
+    clock._ready.add("stiff")
+    seen = []   # ("clock", t_ns) and ("tick", step, t_ns, dt_ns) in publish order
+
+    def tap(topic, msg):
+        if topic.endswith("/clock"):
+            seen.append(("clock", msg.clock.sec * 10**9 + msg.clock.nanosec))
+        elif topic.endswith(proto.TICK_TOPIC):
+            tick = proto.decode_tick(msg)
+            seen.append(("tick", tick.step, tick.t_ns, tick.dt_ns))
+
+    bus.taps.append(tap)
+    assert clock.run().ok
+    last_clock_ns = None
+    for event in seen:
+        if event[0] == "clock":
+            last_clock_ns = event[1]
+        else:   # a tick for the step ending at t_ns starts from t_ns - dt_ns: that step's /clock is out
+            _, step, t_ns, dt_ns = event
+            assert last_clock_ns == t_ns - dt_ns, (event, last_clock_ns)

@@ -163,10 +163,12 @@ class LockstepClock:
         self.bus.publish("clock", msg)
 
     def _announce(self, step, iteration, t_ns, dt_ns, command=proto.CMD_STEP, first_iteration=0):
-        """Publish a tick, then the /clock of the step just finished (off the critical path:
-        the participants compute while it goes out)."""
-        self.bus.publish(proto.TICK_TOPIC, proto.encode_tick(proto.Tick(step, iteration, t_ns, dt_ns, command, first_iteration)))
+        """Publish the /clock of the step just finished, then the tick.
+
+        In that order: the tick makes the participants publish the finished step's outputs, so a
+        clock killed between the two must not leave outputs newer than the bag's last /clock."""
         self._flush_clock()
+        self.bus.publish(proto.TICK_TOPIC, proto.encode_tick(proto.Tick(step, iteration, t_ns, dt_ns, command, first_iteration)))
 
     def _flush_clock(self):
         if self._clock_due:
