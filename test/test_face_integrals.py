@@ -179,3 +179,45 @@ def test_uniform_pieces_without_rail_information():
     assert np.all(np.bincount(q.line) == 4)
     np.testing.assert_allclose(q.ln, (s[1] - s[0]) / 4, rtol=1e-9)
     np.testing.assert_allclose(q.ra, 1e-7 * q.xa / L, rtol=1e-6, atol=1e-20)
+
+
+def _clip_hits_box(seg, box):
+    """Whether segment (s1, t1, s2, t2) meets the closed box (s0, s1, t0, t1): Liang-Barsky."""
+    (a, b, c, d), (bs0, bs1, bt0, bt1) = seg, box
+    u0, u1 = 0.0, 1.0
+    for p, q in ((-(c - a), a - bs0), (c - a, bs1 - a), (-(d - b), b - bt0), (d - b, bt1 - b)):
+        if p == 0:
+            if q < 0:
+                return False
+            continue
+        r = q / p
+        if p < 0:
+            u0 = max(u0, r)
+        else:
+            u1 = min(u1, r)
+    return u0 <= u1
+
+
+def test_the_binned_edge_face_pairs_hold_every_edge_that_meets_a_face():
+    """The candidate (edge, face) pairs of the exact quadrature's build (found by bins instead of
+    an edges x faces comparison) must include every pair whose segment meets the face's box
+    (closed; Liang-Barsky clipping as the independent check), for faces of mixed sizes as on
+    the local mesh and edges of every direction, on a box edge or far longer than a face."""
+    from hdd_sim_ros.core.airbearing.reynolds.face_integrals import _box_pairs, _edge_slab_pairs
+    rng = np.random.default_rng(7)
+    size = rng.choice([1.0, 0.5, 0.25], 400)
+    A, T0 = rng.uniform(0, 8, 400), rng.uniform(0, 8, 400)
+    B, T1 = A + size, T0 + size * rng.uniform(0.5, 1.0, 400)
+    seg = np.r_[rng.uniform(0, 9, (60, 4)),
+                np.c_[A[:10], T0[:10], A[:10], T0[:10] + 3.0],     # vertical, on face edges
+                [[0.0, 4.0, 9.0, 4.0], [0.0, 0.0, 9.0, 9.0]]]      # long horizontal, diagonal
+    e, i = _edge_slab_pairs(seg, A, B, T0, T1, 1e-9)
+    got = set(zip(e.tolist(), i.tolist()))
+    want = {(k, j) for k in range(len(seg)) for j in range(A.size)
+            if _clip_hits_box(seg[k], (A[j], B[j], T0[j], T1[j]))}
+    assert want <= got
+    assert len(got) < 0.25 * len(seg) * A.size          # a narrow superset, not all pairs
+    p, j = _box_pairs(seg[:, 0], seg[:, 0], seg[:, 1], seg[:, 1], A, B, T0, T1, 1e-9)   # points
+    inside = {(k, m) for k in range(len(seg)) for m in range(A.size)
+              if A[m] <= seg[k, 0] <= B[m] and T0[m] <= seg[k, 1] <= T1[m]}
+    assert inside <= set(zip(p.tolist(), j.tolist()))

@@ -289,6 +289,58 @@ def _expand(lo, hi):
     return k, np.arange(k.size) - start[k] + lo[k]
 
 
+def _bins(lo, hi, origin, width, n):
+    """First and last bin (clipped to [0, n - 1]) of the intervals [lo, hi] on bins of ``width``."""
+    b0 = np.maximum(np.floor((lo - origin) / width), 0).astype(np.intp)
+    b1 = np.minimum(np.floor((hi - origin) / width), n - 1).astype(np.intp)
+    return b0, b1
+
+
+def _box_pairs(qs0, qs1, qt0, qt1, A, B, T0, T1, pad):
+    """Unique (query k, slab i) pairs whose boxes [qs0, qs1] x [qt0, qt1] (widened by ``pad``)
+    and [A_i, B_i] x [T0_i, T1_i] share a bin of a grid as coarse as the largest slab: every
+    overlapping pair (a superset), found by sorting rather than an (nq, ns) comparison
+    (tfc3's 814 rail and wall edges against the local mesh's 85k faces took seconds)."""
+    ns = A.size
+    ws, wt = max(float(np.max(B - A)), pad), max(float(np.max(T1 - T0)), pad)
+    s_org, t_org = float(A.min()), float(T0.min())
+    nbs = int((float(B.max()) - s_org) // ws) + 1
+    nbt = int((float(T1.max()) - t_org) // wt) + 1
+
+    def entries(s0, s1, t0, t1):
+        """(bin id, owner) of every bin each box meets."""
+        i0, i1 = _bins(s0, s1, s_org, ws, nbs)
+        j0, j1 = _bins(t0, t1, t_org, wt, nbt)
+        ni, nj = np.maximum(i1 - i0 + 1, 0), np.maximum(j1 - j0 + 1, 0)
+        owner, r = _expand(np.zeros(ni.size, np.intp), ni * nj)
+        return (i0[owner] + r // nj[owner]) * nbt + j0[owner] + r % nj[owner], owner
+
+    slab_bin, slab = entries(A, B, T0, T1)
+    o = np.argsort(slab_bin, kind="stable")
+    slab_bin, slab = slab_bin[o], slab[o]
+    q_bin, q = entries(qs0 - pad, qs1 + pad, qt0 - pad, qt1 + pad)
+    k, at = _expand(np.searchsorted(slab_bin, q_bin, "left"), np.searchsorted(slab_bin, q_bin, "right"))
+    key = np.unique(q[k] * ns + slab[at])
+    return key // ns, key % ns
+
+
+def _edge_slab_pairs(seg, A, B, T0, T1, pad):
+    """Unique (edge e, slab i) pairs whose boxes may overlap: each edge cut into pieces no
+    longer than a bin (:func:`_box_pairs`), so a long oblique edge meets the bins along it,
+    not those of its bounding box."""
+    s1, t1, s2, t2 = seg.T
+    ws, wt = max(float(np.max(B - A)), pad), max(float(np.max(T1 - T0)), pad)
+    n = np.ceil(np.maximum(np.abs(s2 - s1) / ws, np.abs(t2 - t1) / wt)).astype(np.intp) + 1
+    e, j = _expand(np.zeros(n.size, np.intp), n)
+    u0, u1 = j / n[e], (j + 1) / n[e]
+    sa, sb = s1[e] + (s2 - s1)[e] * u0, s1[e] + (s2 - s1)[e] * u1
+    ta, tb = t1[e] + (t2 - t1)[e] * u0, t1[e] + (t2 - t1)[e] * u1
+    piece, slab = _box_pairs(np.minimum(sa, sb), np.maximum(sa, sb), np.minimum(ta, tb), np.maximum(ta, tb),
+                             A, B, T0, T1, pad)
+    key = np.unique(e[piece] * A.size + slab)
+    return key // A.size, key % A.size
+
+
 def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, crosspts, m,
            scale, per_slab=False):
     """Lines and pieces of the faces of all slabs s in [a_i, b_i] (coordinates (s, t)),
@@ -309,26 +361,36 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
     if per_slab:            # each slab's own CV bounds and the t_extra inside it
         T0, T1 = clo, chi
         common = np.zeros(0)
-        xi, xk = np.nonzero((t_extra[None] >= clo[:, None]) & (t_extra[None] <= chi[:, None]))
+        te_sorted = np.sort(t_extra)
+        xi, xk = _expand(np.searchsorted(te_sorted, clo, "left"), np.searchsorted(te_sorted, chi, "right"))
         bs += [np.arange(ns), np.arange(ns), xi]
-        bt += [clo, chi, t_extra[xk]]
+        bt += [clo, chi, te_sorted[xk]]
     else:
         common = np.unique(np.concatenate([clo, chi[-1:], t_extra]))     # in every slab
         common = common[(common >= T0) & (common <= T1)]
     nC = common.size
+    # the (edge or point, slab) pairs that can meet inside a slab (a superset, by bins)
+    slab_t0, slab_t1 = np.broadcast_to(T0, A.shape), np.broadcast_to(T1, A.shape)
+    pad = 1e-7 * scale      # beyond the 1e-8 * scale widening of the line search below
+    if len(seg):
+        pe_all, pi_all = _edge_slab_pairs(seg, A, B, slab_t0, slab_t1, pad)
+    else:
+        pe_all = pi_all = np.zeros(0, np.intp)
     ds = s2 - s1
     vert = ds != 0
     for S0 in (A, B):       # edges crossing the slab ends
-        e, i = np.nonzero(vert[:, None] & (smin[:, None] <= S0[None]) & (smax[:, None] >= S0[None]))
+        at = vert[pe_all] & (smin[pe_all] <= S0[pi_all]) & (smax[pe_all] >= S0[pi_all])
+        e, i = pe_all[at], pi_all[at]
         bs.append(i)
         bt.append(t1[e] + (S0[i] - s1[e]) * (t2[e] - t1[e]) / ds[e])
     pts = [(s1, t1), (s2, t2)]
     if crosspts.size:
         pts.append((crosspts[:, 0], crosspts[:, 1]))
     for S, T in pts:        # vertices and edge intersections inside the slab
-        e, i = np.nonzero((S[:, None] >= A[None]) & (S[:, None] <= B[None]))
-        bs.append(i)
-        bt.append(T[e])
+        e, i = _box_pairs(S, S, T, T, A, B, slab_t0, slab_t1, pad)
+        at = (S[e] >= A[i]) & (S[e] <= B[i])
+        bs.append(i[at])
+        bt.append(T[e[at]])
     bs, bt = np.concatenate(bs), np.concatenate(bt)
     inr = (bt >= T0[bs]) & (bt <= T1[bs]) if per_slab else (bt >= T0) & (bt <= T1)
     bs, bt = bs[inr], bt[inr]
@@ -391,7 +453,10 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
         e1, f1, e2, f2 = seg[nh].T
         slope = (e2 - e1) / (f2 - f1)
         emin, emax = np.minimum(e1, e2), np.maximum(e1, e2)
-        pe, pi = np.nonzero((emax[:, None] >= A[None]) & (emin[:, None] <= B[None]))
+        at = nh[pe_all]
+        pe, pi = (np.cumsum(nh) - 1)[pe_all[at]], pi_all[at]
+        at = (emax[pe] >= A[pi]) & (emin[pe] <= B[pi])
+        pe, pi = pe[at], pi[at]
         # candidate lines: tm in the edge's t-range (the exact test), narrowed to where the
         # edge is within the slab widened by 1e-8 * scale (a superset of the lines whose
         # crossing passes a < sc < b below); (slab, tmid) is sorted (complex: lexicographic)
@@ -413,15 +478,17 @@ def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, cross
         ok = (sc > A[ls[li]]) & (sc < B[ls[li]])
         ps.append(li[ok])
         pv.append(sc[ok])
-    sx = np.broadcast_to(s_extra[None], (ns, s_extra.size))
+    se = np.sort(s_extra)
+    xi, xk = _expand(np.searchsorted(se, A, "right"), np.searchsorted(se, B, "left"))
+    xv = se[xk]
     if uniform_along > 0:
         u = A[:, None] + (B - A)[:, None] * np.arange(1, uniform_along)[None] / uniform_along
-        sx = np.concatenate([sx, u], axis=1)
-    xi, xk = np.nonzero((sx > A[:, None]) & (sx < B[:, None]))
+        ui, uk = np.nonzero((u > A[:, None]) & (u < B[:, None]))
+        xi, xv = np.r_[xi, ui], np.r_[xv, u[ui, uk]]
     if xi.size:             # extra breakpoints inside the slab, on all its lines
         k, lx = _expand(np.searchsorted(ls, xi, "left"), np.searchsorted(ls, xi, "right"))
         ps.append(lx)
-        pv.append(sx[xi[k], xk[k]])
+        pv.append(xv[k])
     ps, pv = np.concatenate(ps), np.concatenate(pv)
     o = np.lexsort((pv, ps))
     ps, pv = ps[o], pv[o]
