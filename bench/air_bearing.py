@@ -10,7 +10,7 @@ Designs: the shipped femto (``config/sliders/femto_multidepth.yaml``, loaded wit
 Grid families (``--family``): each is one fixed mapping refined uniformly in the mapped
 coordinate, so the FH sequence is a Richardson sequence:
 
-* ``accurate``: ``grid_options={"adapt": "pressure+geometry"}``, the solver's default
+* ``graded``: ``grid_options={"adapt": "pressure+geometry"}``, the ``graded`` preset
   (``solver.grid: adaptive``): graded toward the edges of steep pressure and of steep
   relative gap (issue 12: without the latter tfc3 does not converge);
 * ``adaptive`` (default): ``grid_options={"adapt": "pressure"}`` of
@@ -30,8 +30,8 @@ the extrapolated FH. Target: <= 3 s (CML Air on this machine: ~30 s at its adapt
 513 x 513 grid, ~3 s at 257 x 257, 1.5 % off).
 
 ``--compare`` (issue 12 part 5): per design, nodes, time and error to the converged FH for
-the uniform family, the graded one (``accurate``, today's adaptive default) and the local
-adaptive mesh (``solver.grid: local``; ``--local`` specs ``n,levels,ratio,criterion``:
+the uniform family, the graded one (``graded``, the preset's adaptive grid) and the local
+adaptive mesh (``solver.grid: local``, the accurate default; ``--local`` specs ``n,levels,ratio,criterion``:
 finest level equivalent to n x n nodes). The converged FH is the uniform family's
 Richardson extrapolation from ``--ref-grids`` (default 385 513 641; empty: the graded
 family's from ``--grids`` as before): on the femto the graded family is not in its
@@ -69,7 +69,7 @@ TFC3 = ROOT / "config" / "cml_cases" / "tfc3"
 
 
 FAMILIES = {
-    "accurate": {"adapt": "pressure+geometry"},
+    "graded": {"adapt": "pressure+geometry"},
     "adaptive": {"adapt": "pressure"},
     "uniform": {"features_x": ((0.0, 1.0),), "features_y": ((0.0, 1.0),)},
     "snapped": {},
@@ -108,7 +108,7 @@ def study(name, case, grids, repeat, options):
     for n in grids:
         times, r = [], None
         for _ in range(repeat):
-            r = fly_case(case, grid=(n, n), **options)
+            r = fly_case(case, tensor=True, grid=(n, n), **options)
             times.append(r.wall_time_s)
         t = float(np.median(times))
         rows.append((n, r, t))
@@ -143,7 +143,7 @@ def study(name, case, grids, repeat, options):
     return rows
 
 
-LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "513,2,0.02,pressure"],
+LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "513,2,0.02,pressure+geometry"],
                "tfc3 (CML)": ["257,1,0.02,pressure+geometry", "513,2,0.02,pressure+geometry"],
                "pico_island": ["257,3,0.05,pressure", "513,4,0.05,pressure"]}
 """Default local-mesh settings of ``--compare`` per design."""
@@ -169,9 +169,9 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
     print(f"== {name}: uniform vs graded vs local, median of {repeat}")
     rows = []
     graded, uniform = [], {}
-    for fam, opts in (("graded", FAMILIES["accurate"]), ("uniform", FAMILIES["uniform"])):
+    for fam, opts in (("graded", FAMILIES["graded"]), ("uniform", FAMILIES["uniform"])):
         for n in grids:
-            r, t = _timed(case, repeat, grid=(n, n), scheme="tvd", grid_options=dict(opts))
+            r, t = _timed(case, repeat, tensor=True, grid=(n, n), scheme="tvd", grid_options=dict(opts))
             rows.append((fam, f"{n}x{n}", r, t))
             if fam == "graded":
                 graded.append(r.fh_m)
@@ -179,7 +179,7 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
                 uniform[n] = r.fh_m
     for n in ref_grids:
         if n not in uniform:
-            r, t = _timed(case, 1, grid=(n, n), scheme="tvd", grid_options=dict(FAMILIES["uniform"]))
+            r, t = _timed(case, 1, tensor=True, grid=(n, n), scheme="tvd", grid_options=dict(FAMILIES["uniform"]))
             rows.append(("uniform", f"{n}x{n}", r, t))
             uniform[n] = r.fh_m
     base = solver_settings(case)
@@ -254,7 +254,7 @@ def main():
         case = load_case(slider=FEMTO)
         pr = cProfile.Profile()
         pr.enable()
-        fly_case(case, grid=(args.grids[-1],) * 2, scheme=args.scheme,
+        fly_case(case, tensor=True, grid=(args.grids[-1],) * 2, scheme=args.scheme,
                  grid_options=dict(FAMILIES[args.family]))
         pr.disable()
         pstats.Stats(pr).sort_stats("tottime").print_stats(15)

@@ -6,7 +6,7 @@
 
 Designs: the shipped femto (``config/sliders/femto_multidepth.yaml``) and the CML case
 ``config/cml_cases/tfc3``, loaded with ``fly.load_case`` and flown with
-``fly.fly_case(case, grid=(n, n))``. For each case and grid: the median over ``--repeat``
+``fly.fly_case(case, tensor=True, grid=(n, n))`` (the graded tensor grid for a case that names none). For each case and grid: the median over ``--repeat``
 runs of the wall time and of the process (CPU) time of the whole solve, of which the
 time of :func:`.attitude.build_setup` on the finest grid (recess sampling and face
 quadrature: attitude-independent), the attitude iterations and FH, pitch, roll (printed
@@ -45,7 +45,7 @@ def time_solve(case, n, repeat):
     r = None
     for _ in range(repeat):
         t, c = time.perf_counter(), time.process_time()
-        r = fly_case(case, grid=(n, n))
+        r = fly_case(case, tensor=True, grid=(n, n))
         walls.append(time.perf_counter() - t)
         cpus.append(time.process_time() - c)
         g = make_grid(case.geometry, n, n)
@@ -71,7 +71,7 @@ def main(argv=None):
             if a.profile:
                 pr = cProfile.Profile()
                 pr.enable()
-                fly_case(case, grid=(n, n))
+                fly_case(case, tensor=True, grid=(n, n))
                 pr.disable()
                 pstats.Stats(pr).sort_stats("tottime").print_stats(15)
             wall, cpu, setup, r = time_solve(case, n, a.repeat)

@@ -2,13 +2,13 @@
 """Benchmark: grid convergence of the loads at a FIXED attitude (issue 12, graded vs uniform).
 
     .venv/bin/python bench/fixed_attitude.py [--slider FILE] [--attitude FH_NM PITCH_URAD ROLL_URAD]
-        [--family accurate|adaptive|uniform] [--grids 129 257 513] [--one-d]
+        [--family graded|adaptive|uniform] [--grids 129 257 513] [--one-d]
 
 A flight mixes the film's discretisation error with the attitude's response to it; at a
 fixed attitude (fh, pitch, roll) the Reynolds equation is solved once per grid and the
 load, pitch and roll moments (pressure part, and with the shear moment) are printed, so
 two grid families can be compared on the same problem. Families as in
-``bench/air_bearing.py``: ``accurate`` (graded, pressure+geometry criterion of a 33 x 33
+``bench/air_bearing.py``: ``graded`` (pressure+geometry criterion of a 33 x 33
 flight: one fixed mapping for all n), ``adaptive`` (pressure criterion), ``uniform``
 (uniform nodes, rail edges on nodes by the same stretch). ``--one-d``: ny = 1 (the film
 averaged across the width by the exact face integrals; cheap, so n up to ~16k).
@@ -76,7 +76,7 @@ def main(argv=None):
     ap.add_argument("--slider", default=str(FEMTO))
     ap.add_argument("--attitude", nargs=3, type=float, default=(10.55, 124.0, -1.5),
                     metavar=("FH_NM", "PITCH_URAD", "ROLL_URAD"))
-    ap.add_argument("--family", default="accurate", choices=[f for f in FAMILIES if f != "snapped"])
+    ap.add_argument("--family", default="graded", choices=[f for f in FAMILIES if f != "snapped"])
     ap.add_argument("--grids", nargs="+", type=int, default=[129, 193, 257])
     ap.add_argument("--one-d", action="store_true", help="ny = 1 (width-averaged film)")
     ap.add_argument("--scheme", default="tvd")

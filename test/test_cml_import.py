@@ -236,16 +236,19 @@ CML_TFC3_769 = {"fh_nm": 7.045, "pitch_urad": 123.11, "roll_urad": -6.10}
 
 
 @pytest.mark.slow
-def test_tfc3_flies_at_cmls_attitude_on_the_accurate_family():
-    """tfc3 imported as is and flown on the accurate family (pressure + geometry
-    grading, tvd) at 385 x 385: FH within 1.5 % and pitch within 3 % of CML's 769-grid
-    result, roll negative (issue 12's must-show). Measured: 6.996 nm (-0.7 %), 121.2 urad
-    (-1.5 %), -5.1 urad; the 129 / 257 / 385 sequence 6.688 / 6.914 / 6.996 nm is
-    monotone with shrinking steps (observed order 0.84). Needs CML's pitch-torque sign
-    (a positive torque raises pitch): with the other sign pitch is ~10 urad low."""
+def test_tfc3_flies_at_cmls_attitude_on_the_accurate_default():
+    """tfc3 imported as is and flown on the default (the accurate preset: local mesh 513 /
+    2 levels, pressure + geometry, tvd): FH within 1.5 % and pitch within 3 % of CML's
+    769-grid result, roll negative (issue 12's must-show). Measured: 7.072 nm (+0.4 %),
+    121.6 urad (-1.2 %), -6.17 urad; the local sequence 6.970 / 7.072 / 7.087 nm on 257/1,
+    513/2, 1025/3 converges at order 2.7 to 7.090 nm (config/cml_cases/README.md). Needs
+    CML's pitch-torque sign (a positive torque raises pitch): with the other sign pitch is
+    ~10 urad low."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
-    r = fly_case(load_cml(TFC3), grid=(385, 385))
+    r = fly_case(load_cml(TFC3))
     assert r.converged, r.message
+    assert r.local_mesh is not None
     assert r.fh_m * 1e9 == pytest.approx(CML_TFC3_769["fh_nm"], rel=0.015)
+    assert r.fh_m * 1e9 == pytest.approx(7.090, rel=0.005)      # the local family's own limit
     assert r.pitch_rad * 1e6 == pytest.approx(CML_TFC3_769["pitch_urad"], rel=0.03)
     assert r.roll_rad < 0

@@ -241,3 +241,35 @@ def test_geometry_messages_use_the_file_names(where, value, needle):
     with pytest.raises(ConfigError) as err:
         slider_file.load_slider(FEMTO, {where: value})
     assert needle in str(err.value) and str(FEMTO) in str(err.value), str(err.value)
+
+
+PATTERN = {"height_nm": 2.0, "island_diameter_nm": 18.0, "pitch_nm": 25.0}
+PICO = ROOT / "config" / "sliders" / "pico_taper_flat.yaml"
+
+
+def test_the_accurate_default_is_the_local_mesh_and_graded_where_it_cannot_fly():
+    """A design that names no grid gets the local mesh (issue 12, config/sliders/README.md
+    Accuracy); a bit-patterned disk, which the local mesh does not model, the graded preset;
+    a local-mesh key given for such a case is named, not dropped."""
+    presets = slider_file.SOLVER_PRESETS
+    plain = fly.load_case(slider=PICO)
+    assert fly.solver_settings(plain) == {**presets["accurate"], **plain.solver}
+    assert fly.solver_settings(plain)["grid"] == "local"
+    patterned = fly.load_case(slider=PICO, overrides={"operating.disk_pattern": PATTERN})
+    assert fly.solver_settings(patterned) == {**presets["graded"], **patterned.solver}
+    # refused when the file is read, naming the file and the field
+    with pytest.raises(ValueError, match=r"pico_taper_flat.yaml: solver\.levels: an option of the local mesh, but a "
+                                         r"bit-patterned disk"):
+        fly.load_case(slider=PICO, overrides={"operating.disk_pattern": PATTERN, "solver.levels": 3})
+    with pytest.raises(ValueError, match=r"pico_taper_flat.yaml: solver\.grid: local does not model a bit-patterned"):
+        fly.load_case(slider=PICO, overrides={"operating.disk_pattern": PATTERN, "solver.grid": "local"})
+    assert fly.solver_settings(fly.load_case(slider=PICO, overrides={"solver.preset": "graded"}))["grid"] == "adaptive"
+
+
+def test_a_tensor_grid_caller_gets_a_tensor_grid_flight_under_the_local_default():
+    """The coupled air-bearing node's transient film needs its steady start on a tensor grid
+    (fly_case(tensor=True), participants/air_bearing.py): the default's local mesh is then
+    not used, the caller's grid is."""
+    case = fly.load_case(slider=PICO, overrides={"solver.preset": "accurate"})
+    r = fly.fly_case(case, tensor=True, grid=(33, 33), scheme="tvd", grid_options={})
+    assert r.converged and r.local_mesh is None and tuple(r.grid) == (33, 33)

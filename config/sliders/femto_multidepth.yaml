@@ -41,7 +41,7 @@ operating:
   preload_gf: 1.5
   slip: fukui_kaneko
   air: {standard_air: true, temperature_c: 25.0}
-solver:                 # the accurate settings: FH within 0.3 % of grid-converged (config/sliders/README.md)
+solver:                 # preset graded's settings: ~2.5 s, FH +0.8 % of converged; without nx..grid the accurate default (config/sliders/README.md)
   nx: 193
   ny: 193
   scheme: tvd

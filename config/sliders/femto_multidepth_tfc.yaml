@@ -50,7 +50,7 @@ operating:
   preload_gf: 1.5
   slip: fukui_kaneko
   air: {standard_air: true, temperature_c: 25.0}
-solver:                 # the accurate settings (config/sliders/README.md)
+solver:                 # preset graded's settings; without nx..grid the accurate default (config/sliders/README.md)
   nx: 193
   ny: 193
   scheme: tvd

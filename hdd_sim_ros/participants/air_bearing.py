@@ -201,7 +201,7 @@ class AirBearingParticipant:
             n = self.cfg["grid"]
             s = dict(self.case.solver or {})
             grid = (n, n) if n else (int(s.get("nx", 129)), int(s.get("ny", 129)))
-            options = {"grid": grid, "scheme": self.cfg["scheme"], "grid_options": {}}
+            options = {"tensor": True, "grid": grid, "scheme": self.cfg["scheme"], "grid_options": {}}
         self.result = fly_case(self.case, **options)
         if not self.result.converged:
             raise RuntimeError(f"flying attitude not converged: {self.result.message}")

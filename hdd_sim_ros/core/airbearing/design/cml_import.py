@@ -36,8 +36,9 @@ Remaining modelling differences from CML Air (what a user comparing numbers must
 
 1. grid: CML's adaptive grid moves whole grid lines by its pressure-gradient criterion;
    an import flies on this solver's accurate default instead (``solver.preset``
-   ``accurate``, :data:`.slider_file.SOLVER_PRESETS`: a 33 x 33 flight picks the rail
-   edges with steep pressure and the grid is graded toward them). run.dat's grid sections
+   ``accurate``, :data:`.slider_file.SOLVER_PRESETS`: the local adaptive mesh, cells
+   halved where the pressure or the gap is steep, two levels over a 128-cell base; a
+   bit-patterned disk flies the graded tensor grid, preset ``graded``). run.dat's grid sections
    (``nx``, ``ny``, ``iadpt``, ``nsx``, ``dxr``, mesh refinement regions, ``isymm``) and
    the multigrid/scheme codes (``ischeme``, ``mgnest``) size and steer CML's own
    discretisation and are not used: CML's 193 x 193 is not this solver's 193 x 193.

@@ -86,8 +86,14 @@ def _section(name, *fields):
 
 
 SOLVER_PRESETS = {
-    # within 0.5 % of the grid-converged FH and load (config/sliders/README.md, accuracy)
-    "accurate": {"nx": 193, "ny": 193, "scheme": "tvd", "grid": "adaptive"},
+    # the local adaptive mesh, its finest level 513-equivalent on two levels: within 0.3 % of
+    # the grid-converged FH where that is known (pico taper-flat, tfc3; config/sliders/README.md,
+    # accuracy); a case it does not model (a bit-patterned disk) flies "graded"
+    "accurate": {"nx": 513, "ny": 513, "scheme": "tvd", "grid": "local", "criterion": "pressure+geometry",
+                 "ratio": 0.02, "levels": 2},
+    # the tensor grid graded toward the edges of both criteria (the accurate preset until
+    # issue 12's local mesh): 2-3x faster; -0.3 % on the pico, -3.4 % on tfc3
+    "graded": {"nx": 193, "ny": 193, "scheme": "tvd", "grid": "adaptive"},
     # the former defaults: 3-10x faster, FH 1-3 % off and not a convergent family
     "fast": {"nx": 129, "ny": 129, "scheme": "power_law", "grid": "uniform"},
     "coarse": {"nx": 65, "ny": 65, "scheme": "power_law", "grid": "uniform"},
@@ -95,6 +101,10 @@ SOLVER_PRESETS = {
 """Named solver settings (``solver.preset``); keys given in the file win over the preset's."""
 DEFAULT_PRESET = "accurate"
 """The preset of a design (or CML import) that names none: accurate by default (issue 12)."""
+TENSOR_PRESET = "graded"
+"""What a preset's local mesh becomes for a case the local mesh does not model (fly.py)."""
+LOCAL_MESH_KEYS = ("criterion", "ratio", "levels")
+"""Solver keys of the local mesh alone (``grid: local``)."""
 SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive", "local"),
                   "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry", "pressure+geometry")}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
@@ -382,7 +392,43 @@ def _case_from_dict(raw: dict, source: str = "") -> SliderCase:
                 raise ValueError(f"solver.ratio: must be in (0, 1), got {v}")
             si, factor = SOLVER_KEYS[k]
             solver[si] = v * factor if factor != 1 else v
-    return SliderCase(geometry, conditions, forces, solver, str(raw.get("name", geometry.name)), source)
+    case = SliderCase(geometry, conditions, forces, solver, str(raw.get("name", geometry.name)), source)
+    solver_settings(case)   # the preset and the grid it resolves to must fit the case
+    return case
+
+
+def why_not_local(case) -> str:
+    """Why the local mesh cannot fly ``case`` ("" if it can)."""
+    if getattr(case.conditions, "disk_pattern", None) is not None:
+        return "a bit-patterned disk"
+    return ""
+
+
+def solver_settings(case, tensor: bool = False) -> dict:
+    """The case's solver options over its preset's (``accurate`` unless it names one).
+
+    A preset's local mesh becomes the ``graded`` preset for a case the local mesh does not
+    model (:func:`why_not_local`) and for a caller that needs a tensor grid (``tensor``: the
+    transient film); a local mesh the case asks for itself (``grid: local``) is refused for
+    the former (ValueError naming the field) and for the latter flies the graded grid with
+    the case's other keys."""
+    s = dict(case.solver or {})
+    name = s.pop("preset", DEFAULT_PRESET)
+    if name not in SOLVER_PRESETS:
+        raise ValueError(f"solver.preset: {name!r} unknown; valid: {', '.join(SOLVER_PRESETS)}")
+    why = why_not_local(case)
+    if why and not tensor:
+        if s.get("grid") == "local":
+            raise ValueError(f"solver.grid: local does not model {why}; use grid: adaptive (or preset {TENSOR_PRESET})")
+        given = [k for k in LOCAL_MESH_KEYS if k in s]
+        if given and "grid" not in s and SOLVER_PRESETS[name].get("grid") == "local":
+            raise ValueError(f"solver.{given[0]}: an option of the local mesh, but {why} flies on the tensor "
+                             f"grid (preset {TENSOR_PRESET}); remove it")
+    settings = {**SOLVER_PRESETS[name], **s}
+    if settings.get("grid") == "local" and (why or tensor):
+        kept = {k: v for k, v in s.items() if k not in LOCAL_MESH_KEYS and k != "grid"}
+        settings = {**SOLVER_PRESETS[TENSOR_PRESET], **kept}
+    return settings
 
 
 def load_slider(path, overrides: dict | None = None) -> SliderCase:

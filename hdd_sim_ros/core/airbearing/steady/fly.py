@@ -2,19 +2,20 @@
 :func:`~.attitude.solve_attitude` (one place for the CLI, the node and scripts).
 
 A case that names no solver settings gets the ``accurate`` preset
-(:data:`~.slider_file.SOLVER_PRESETS`: the pressure-adapted graded family with the tvd
-flux at 193 x 193: within 0.5 % of the grid-converged FH and load on designs whose rail edges
-follow the grid, 3.4 % low on tfc3, README); ``solver.preset: fast``
-or ``coarse`` give the quick settings by name, and any key the case gives wins over its
-preset. The physics options (shear moment, slip, ...) travel on ``case.conditions``.
+(:data:`~.slider_file.SOLVER_PRESETS`: the local adaptive mesh, 513-equivalent on two
+levels, tvd flux: within 0.3 % of the grid-converged FH where that is known, README); a
+case the local mesh does not model (a bit-patterned disk) flies the preset
+``graded`` instead (the tensor grid graded toward the edges, 193 x 193). ``solver.preset:
+graded``, ``fast`` or ``coarse`` give the quicker settings by name, and any key the case
+gives wins over its preset. A caller that needs the tensor grid (the transient film of
+the coupled node) asks :func:`fly_case` for it (``tensor=True``). The physics options
+(shear moment, slip, ...) travel on ``case.conditions``.
 """
 from __future__ import annotations
 
-from hdd_sim_ros.core.airbearing.design.slider_file import DEFAULT_PRESET, SOLVER_PRESETS
+from hdd_sim_ros.core.airbearing.design.slider_file import solver_settings
 from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
 
-DEFAULT_SOLVER = SOLVER_PRESETS[DEFAULT_PRESET]
-"""Solver settings of a case that names none."""
 ADAPTIVE_CRITERION = "pressure+geometry"
 """``solver.grid: adaptive`` grades toward the edges with steep pressure (phi down to 0.05)
 and toward those with a steep relative gap (phi down to 0.2): the pressure criterion
@@ -27,16 +28,7 @@ INITIAL_DEFAULTS = {"initial_fh_m": 15e-9, "initial_pitch_rad": 100e-6, "initial
 """The starting attitude of :func:`~.attitude.solve_attitude`, key by key (a case may give any)."""
 
 
-def solver_settings(case) -> dict:
-    """The case's solver options over its preset's (``accurate`` unless it names one)."""
-    s = dict(case.solver or {})
-    name = s.pop("preset", DEFAULT_PRESET)
-    if name not in SOLVER_PRESETS:
-        raise ValueError(f"solver.preset: {name!r} unknown; valid: {', '.join(SOLVER_PRESETS)}")
-    return {**SOLVER_PRESETS[name], **s}
-
-
-def fly_case(case, **options):
+def fly_case(case, tensor: bool = False, **options):
     """Steady flying attitude of ``case`` (an :class:`~.attitude.AttitudeResult`).
 
     ``case.solver`` (over its preset, :func:`solver_settings`) may hold ``nx``, ``ny`` (grid nodes), ``initial_fh_m``,
@@ -48,9 +40,11 @@ def fly_case(case, **options):
     use n - 1 = 64 k nodes, e.g. 193; or ``local``: the local adaptive mesh of
     :mod:`.local_flight` with ``criterion``, ``ratio``, ``levels``, nx x ny then the uniform
     grid its finest level corresponds to); ``options`` are passed to
-    :func:`~.attitude.solve_attitude` and win over the case's values.
+    :func:`~.attitude.solve_attitude` and win over the case's values. ``tensor``: the
+    caller needs the flight on a tensor grid (the transient film's; a benchmark's tensor
+    family), :func:`solver_settings`.
     """
-    s = solver_settings(case)
+    s = solver_settings(case, tensor)
     kwargs = {"grid": (int(s["nx"]), int(s["ny"])),
               "forces": case.forces if case.forces is not None and case.forces.any else None}
     if any(k in s for k in INITIAL_DEFAULTS):   # any one given starts there, the others at their default
