@@ -229,7 +229,7 @@ def test_shear_moment_of_the_design_file_raises_fh_by_about_one_and_a_half_perce
 
 @pytest.mark.slow
 def test_the_default_femto_flight_ends_promptly_at_the_limiter_stall():
-    """The femto's own settings (the accurate preset: 193 x 193 graded, tvd; 7200 rpm) sit
+    """The femto's own settings (preset graded's: 193 x 193 graded, tvd; 7200 rpm) sit
     where the tvd limiter's kink stops Newton: fresh steps damped to 1/2, pressure updates
     halving from 2e-4 to 3e-6 over 16 fresh LUs and then stuck. Before the end-game
     (coupled_newton.LIMITER_STEPS) the coupled Newton gave up and the attitude Newton's
