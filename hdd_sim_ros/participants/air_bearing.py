@@ -79,7 +79,8 @@ SCHEMA = Schema("air_bearing_solver", (
     Field("cml_dir", "str", "", doc="folder with a CML Air rail.dat and run.dat (instead of slider)"),
     Field("mode", "str", "steady", choices=MODES),
     Field("grid", "int", 0, minimum=0,
-          doc="transient/linear: nodes per side of the uniform dynamic grid; 0 = the design's solver.nx x ny"),
+          doc="transient/linear: nodes per side of the uniform dynamic grid (also of its steady start); "
+              "0 = the design's own solver.nx x ny, 129 x 129 if it names none"),
     Field("scheme", "str", "tvd", choices=("tvd", "power_law"), doc="transient/linear: Reynolds face flux"),
     Field("glide_height_nm", "float", 0.0, minimum=0.0,
           doc="below this minimum clearance the steps are cut (reference section 2.5); 0 = never"),
