@@ -1,4 +1,5 @@
-"""PNG plots of the air bearing: steady pressure and gap maps; a tap test's response and spectrum.
+"""PNG plots of the air bearing: steady pressure and gap maps (and a local mesh's cells); a tap
+test's response and spectrum.
 
 Headless (matplotlib's Agg canvas, no pyplot). Axes in mm, pressure in units of the
 ambient pressure, gap in nm, slider seen from the disk with the leading edge on the left;
@@ -17,26 +18,19 @@ from hdd_sim_ros.units import HZ_PER_KHZ, M_PER_MM, M_PER_NM, RAD_PER_URAD, S_PE
 DPI = 110
 
 
-def _map(path: Path, x_m, y_m, values, title: str, label: str, cmap: str, mark_xy_m=None,
-         cells_m=None) -> Path:
-    x_mm = np.asarray(x_m) / M_PER_MM
-    y_mm = np.asarray(y_m) / M_PER_MM
+MIN_OUTLINE_PX = 4.0
+"""A local mesh's cells are outlined on its mesh plot only on levels whose cells are at
+least this many pixels wide (finer ones would paint the plot grey)."""
+
+
+def _figure(x_mm, y_mm):
     aspect = (y_mm[-1] - y_mm[0]) / max(x_mm[-1] - x_mm[0], 1e-12)
     fig = Figure(figsize=(7.5, max(3.0, 6.0 * aspect) + 0.8), dpi=DPI)
     FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    mesh = ax.pcolormesh(x_mm, y_mm, values, shading="auto", cmap=cmap)
-    fig.colorbar(mesh, ax=ax, label=label)
-    if cells_m is not None:   # a local mesh: its cell outlines
-        from matplotlib.collections import LineCollection
-        x0, x1, y0, y1 = (np.asarray(v) / M_PER_MM for v in cells_m)
-        segs = np.stack([np.c_[x0, y0, x1, y0], np.c_[x1, y0, x1, y1], np.c_[x1, y1, x0, y1],
-                         np.c_[x0, y1, x0, y0]], axis=1).reshape(-1, 2, 2)
-        ax.add_collection(LineCollection(segs, colors="w", linewidths=0.2, alpha=0.6))
-    if mark_xy_m is not None:
-        ax.plot(mark_xy_m[0] / M_PER_MM, mark_xy_m[1] / M_PER_MM, "k+", markersize=12, mew=2,
-                label="minimum gap")
-        ax.legend(loc="upper left", fontsize="small")
+    return fig, fig.add_subplot(1, 1, 1)
+
+
+def _finish(fig, ax, path: Path, title: str) -> Path:
     ax.set_xlabel("x from the leading edge [mm]")
     ax.set_ylabel("y toward the OD [mm]")
     ax.set_title(title)
@@ -46,26 +40,68 @@ def _map(path: Path, x_m, y_m, values, title: str, label: str, cmap: str, mark_x
     return path
 
 
+def _map(path: Path, x_m, y_m, values, title: str, label: str, cmap: str, mark_xy_m=None) -> Path:
+    x_mm = np.asarray(x_m) / M_PER_MM
+    y_mm = np.asarray(y_m) / M_PER_MM
+    fig, ax = _figure(x_mm, y_mm)
+    mesh = ax.pcolormesh(x_mm, y_mm, values, shading="auto", cmap=cmap)
+    fig.colorbar(mesh, ax=ax, label=label)
+    if mark_xy_m is not None:
+        ax.plot(mark_xy_m[0] / M_PER_MM, mark_xy_m[1] / M_PER_MM, "k+", markersize=12, mew=2,
+                label="minimum gap")
+        ax.legend(loc="upper left", fontsize="small")
+    return _finish(fig, ax, path, title)
+
+
+def _mesh_map(path: Path, mesh, x_m, y_m, nodes: int) -> Path:
+    """The local mesh's cells coloured by refinement level, outlined where they are wide
+    enough to see (:data:`MIN_OUTLINE_PX`)."""
+    import matplotlib
+    from matplotlib.collections import PolyCollection
+    from matplotlib.colors import BoundaryNorm
+    x_mm, y_mm = np.asarray(x_m) / M_PER_MM, np.asarray(y_m) / M_PER_MM
+    fig, ax = _figure(x_mm, y_mm)
+    x0, x1, y0, y1 = (np.asarray(v) / M_PER_MM for v in mesh.bounds_m())
+    boxes = np.stack([np.c_[x0, y0], np.c_[x1, y0], np.c_[x1, y1], np.c_[x0, y1]], axis=1)
+    levels = mesh.level
+    top = int(levels.max())
+    cmap = matplotlib.colormaps["viridis"].resampled(top + 1)
+    cells = PolyCollection(boxes, array=levels, cmap=cmap, norm=BoundaryNorm(np.arange(top + 2) - 0.5, top + 1),
+                           linewidths=0)
+    ax.add_collection(cells)
+    px_per_mm = 0.75 * 7.5 * DPI / max(x_mm[-1] - x_mm[0], 1e-12)
+    wide = (x1 - x0) * px_per_mm >= MIN_OUTLINE_PX
+    if wide.any():
+        ax.add_collection(PolyCollection(boxes[wide], facecolors="none", edgecolors="k", linewidths=0.2,
+                                         alpha=0.5))
+    bar = fig.colorbar(cells, ax=ax, label="refinement level", ticks=np.arange(top + 1))
+    bar.ax.set_yticklabels([f"{k}: {n} cells" for k, n in enumerate(mesh.counts())])
+    ax.set_xlim(x_mm[0], x_mm[-1])
+    ax.set_ylim(y_mm[0], y_mm[-1])
+    return _finish(fig, ax, path, f"local mesh: {mesh.n} cells, {nodes} unknowns")
+
+
 def write_steady_plots(result, ambient_pa: float, out_dir) -> list[Path]:
     """Write ``pressure.png`` and ``gap.png`` for an attitude result into ``out_dir``.
 
     ``result`` needs ``x_m`` (nx,), ``y_m`` (ny,), ``pressure_pa`` and ``gap_m`` (ny, nx),
     ``fh_m``, ``pitch_rad``, ``roll_rad``, ``min_gap_m`` and ``min_gap_xy_m``; a local-mesh
-    result (``local_mesh`` not None) gets its cells drawn over the pressure map.
+    result (``local_mesh`` not None) also gets ``mesh.png`` (:func:`_mesh_map`).
     """
     local = getattr(result, "local_mesh", None)
-    cells = None if local is None else local.mesh.bounds_m()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     attitude = (f"FH {result.fh_m / M_PER_NM:.2f} nm, pitch {result.pitch_rad * 1e6:.1f} urad, "
                 f"roll {result.roll_rad * 1e6:.2f} urad")
     paths = [
         _map(out / "pressure.png", result.x_m, result.y_m, np.asarray(result.pressure_pa) / ambient_pa,
-             f"pressure  ({attitude})", "p / p_ambient", "viridis", cells_m=cells),
+             f"pressure  ({attitude})", "p / p_ambient", "viridis"),
         _map(out / "gap.png", result.x_m, result.y_m, np.log10(np.maximum(np.asarray(result.gap_m), 1e-10) / M_PER_NM),
              f"gap, log scale  (minimum {result.min_gap_m / M_PER_NM:.2f} nm)", "log10(gap / nm)", "magma_r",
              mark_xy_m=result.min_gap_xy_m),
     ]
+    if local is not None:
+        paths.append(_mesh_map(out / "mesh.png", local.mesh, result.x_m, result.y_m, local.nodes))
     return paths
 
 

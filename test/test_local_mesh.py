@@ -161,7 +161,7 @@ def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
     """The femto on a coarse local mesh (grid: local from the design file, 64 base cells; on
     32 the base flight fails to balance, which the result reports): the attitude Newton
     converges, the film carries the preload (to the balance tolerance, 1e-4), the result
-    carries the mesh, and the pressure plot is written."""
+    carries the mesh, and the pressure, gap and mesh plots are written."""
     from hdd_sim_ros.airbearing_plots import write_steady_plots
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
     case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": 129, "solver.ny": 129,
@@ -173,6 +173,7 @@ def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
     assert counts.size == 2 and counts[1] > 0
     assert r.local_mesh.nodes > r.local_mesh.mesh.n
     paths = write_steady_plots(r, case.conditions.air.ambient_pa, tmp_path)
+    assert [p.name for p in paths] == ["pressure.png", "gap.png", "mesh.png"]
     assert all(p.stat().st_size > 0 for p in paths)
 
 

@@ -9,7 +9,7 @@ import sys
 from hdd_sim_ros.units import M_PER_MM, M_PER_NM, N_PER_GF, RAD_PER_URAD
 
 
-def add_arguments(parser, plots_help="write pressure.png and gap.png into DIR"):
+def add_arguments(parser, plots_help="write pressure.png and gap.png (and mesh.png on the local mesh) into DIR"):
     parser.add_argument("slider", nargs="?", help="slider design YAML (see config/sliders/README.md)")
     parser.add_argument("--cml", metavar="DIR", help="fly a CML Air design: a folder with rail.dat and run.dat")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
