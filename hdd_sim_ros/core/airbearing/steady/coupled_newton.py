@@ -37,7 +37,7 @@ pressure update drops below this: the last steps and the stiffness then use an a
 LIMITER_STEPS = 1
 """Fresh Newton steps in a row damped although the balance holds and their pressure update
 is below LIMITER_STALL, after which the coupled Newton ends as converged to the tvd
-limiter's stall (femto, accurate 193 x 193 at 7200 rpm: each fresh step there was damped to
+limiter's stall (femto, graded 193 x 193 at 7200 rpm: each fresh step there was damped to
 1/2 with contraction 1/2, the update halving from 2e-4 to 3e-6 in 16 fresh steps, then
 stuck; the fallback attitude Newton took minutes, its Reynolds solves running to 60
 iterations). FH at the first such step and after 16: 10.6333 nm both."""
