@@ -65,6 +65,38 @@ def test_node_records_the_same_attitude_as_the_cli(tmp_path, cli_result, layout)
 
 
 @pytest.mark.slow
+def test_a_local_mesh_flight_records_its_mesh_beside_the_pressure_map(tmp_path):
+    """On the local mesh (the accurate default; coarse here: 129-equivalent, one level) the
+    node records air_bearing/mesh, the refinement level under every pixel of the pressure
+    map (mono8, same grid and frame), with both levels present and the refined cells where
+    the pressure map's cells are smallest."""
+    local = ["solver.grid=local", "solver.nx=129", "solver.ny=129", "solver.levels=1", "solver.ratio=0.2"]
+    sets = [a for kv in local for a in ("--set", f"air_bearing_solver.set.{kv}")]
+    proc = subprocess.run([sys.executable, "-m", "hdd_sim_ros.cli.main", "run", STEADY_SCENARIO, "--layout", "single",
+                           "--bag", tmp_path / "run", "--json", *sets], cwd=ROOT, env=cli_env(), capture_output=True,
+                          text=True, timeout=300, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    maps = {}
+    for topic, _, _, msg in read_messages(tmp_path / "run" / "bag"):
+        for name, dtype in (("pressure", "<f4"), ("mesh", np.uint8)):
+            if topic.endswith(f"air_bearing/{name}"):
+                maps[name] = (msg, np.frombuffer(bytes(msg.data), dtype=dtype).reshape(msg.height, msg.width))
+    (pmsg, pressure), (mmsg, levels) = maps["pressure"], maps["mesh"]
+    assert mmsg.encoding == "mono8" and mmsg.step == mmsg.width
+    assert levels.shape == pressure.shape == (129, 129) and mmsg.header.frame_id == pmsg.header.frame_id
+    assert set(np.unique(levels)) == {0, 1}
+    # a level-0 cell spans 2 x 2 pixels (from an even one) of one pressure value (inside the
+    # ambient border row and column); a level-1 cell one pixel
+    corner = pressure[2:-1:2, 2:-1:2]
+    coarse = levels[2:-1:2, 2:-1:2] == 0
+    assert 0 < coarse.sum() < coarse.size
+    for di, dj in ((0, 1), (1, 0), (1, 1)):
+        other = pressure[2 + di:pressure.shape[0] - 1 + di:2, 2 + dj:pressure.shape[1] - 1 + dj:2]
+        assert np.array_equal(corner[coarse], other[coarse])
+        assert not np.array_equal(corner[~coarse], other[~coarse])
+
+
+@pytest.mark.slow
 def test_cml_tfc3_imports_and_flies(capsys):
     """The real CML design config/cml_cases/tfc3 (from shared/reference/cml_cases) flies (coarse grid here)."""
     proc = _steady("--cml", ROOT / "config" / "cml_cases" / "tfc3",

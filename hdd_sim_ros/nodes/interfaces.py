@@ -12,7 +12,8 @@ __all__ = ["interface_rows", "render"]
 
 SCENARIO = Path(__file__).resolve().parents[2] / "config" / "scenarios" / "opshock_lumped_femto.yaml"
 RATES = {"air_bearing/pressure": "every `pressure_every` steps (0: the first only)",
-         "air_bearing/failure": "once, at the interface failure", "shock/diagnostics": "on a live-input event"}
+         "air_bearing/failure": "once, at the interface failure", "shock/diagnostics": "on a live-input event",
+         "air_bearing/mesh": "once, with the first pressure map of a steady flight on the local mesh"}
 """Output topics not published at every step."""
 
 

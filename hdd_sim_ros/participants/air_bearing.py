@@ -59,6 +59,9 @@ time, on commit:
   index (toward the OD), column j = x index (leading to trailing edge), on the first step
   and then every ``pressure_every`` steps (0: only the first). Its ``header.frame_id``
   names the grid extent (``slider_L<m>_W<m>``).
+* ``air_bearing/mesh`` (sensor_msgs/Image, mono8): a steady flight on the local mesh (the
+  accurate default): the refinement level of the cell under each pixel of the pressure map
+  (same grid and frame_id), once with it.
 """
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
@@ -97,7 +100,10 @@ SCHEMA = Schema("air_bearing_solver", (
 
 TOPICS = (("air_bearing/attitude", JointState), ("air_bearing/force", WrenchStamped),
           ("air_bearing/pressure", Image), ("air_bearing/clearance", PointStamped),
-          ("air_bearing/force_parts", JointState), ("air_bearing/failure", DiagnosticStatus))
+          ("air_bearing/force_parts", JointState), ("air_bearing/failure", DiagnosticStatus),
+          ("air_bearing/mesh", Image))
+ONCE_TOPICS = ("air_bearing/pressure", "air_bearing/failure", "air_bearing/mesh")
+"""Outputs not published at every step (step_topics)."""
 
 STEADY_FIELDS = ("fh_m", "pitch_rad", "roll_rad", "min_gap_m", "load_n")
 FILM_FIELDS = ("gap_fh_m", "gap_pitch_rad", "gap_roll_rad", "dq_force_n", "dq_pitch_nm", "dq_roll_nm",
@@ -126,16 +132,17 @@ def load_case(cfg):
         raise ScenarioError(f"air_bearing_solver: {exc}") from None
 
 
-def pressure_image(pressure_pa, x_m, y_m, t_ns):
-    """sensor_msgs/Image (32FC1) of a (ny, nx) pressure map in Pa."""
-    p = np.ascontiguousarray(pressure_pa, dtype="<f4")
+def map_image(values, x_m, y_m, t_ns, encoding="32FC1"):
+    """sensor_msgs/Image of a (ny, nx) map on the slider (row i = y index): ``32FC1`` floats
+    (the pressure in Pa) or ``mono8`` (the local mesh's levels)."""
+    p = np.ascontiguousarray(values, dtype="<f4" if encoding == "32FC1" else np.uint8)
     msg = Image()
     msg.header.stamp = stamp(t_ns)
     msg.header.frame_id = f"slider_L{x_m[-1]:.6g}_W{y_m[-1]:.6g}"
     msg.height, msg.width = p.shape
-    msg.encoding = "32FC1"
+    msg.encoding = encoding
     msg.is_bigendian = 0
-    msg.step = 4 * p.shape[1]
+    msg.step = p.itemsize * p.shape[1]
     msg.data = p.tobytes()
     return msg
 
@@ -186,7 +193,7 @@ class AirBearingParticipant:
     def step_topics(self):
         """Outputs published for every step from the initial state (the steady flight) on;
         the pressure map (every ``pressure_every`` steps) and the failure (once) are not."""
-        every_step = [topic for topic, _ in TOPICS if topic not in ("air_bearing/pressure", "air_bearing/failure")]
+        every_step = [topic for topic, _ in TOPICS if topic not in ONCE_TOPICS]
         return every_step if self.coupled else every_step[:2]
 
     # --- set-up -----------------------------------------------------------------------
@@ -316,5 +323,8 @@ class AirBearingParticipant:
         if self._fresh:
             self._fresh = False
             pressure = r.pressure_pa if self._committed is None else self.film.pressure_pa()
-            out.append(("air_bearing/pressure", pressure_image(pressure, r.x_m, r.y_m, t_ns)))
+            out.append(("air_bearing/pressure", map_image(pressure, r.x_m, r.y_m, t_ns)))
+            local = getattr(r, "local_mesh", None)
+            if local is not None and self._committed is None:
+                out.append(("air_bearing/mesh", map_image(local.node_levels(), r.x_m, r.y_m, t_ns, "mono8")))
         return out

@@ -96,6 +96,12 @@ class LocalMeshField:
         f = mesh_faces(self.mesh)
         return int(self.mesh.n + np.count_nonzero(f.kind == 2))
 
+    def node_levels(self) -> np.ndarray:
+        """(ny, nx) uint8: the refinement level of the cell under each node of the finest
+        level's uniform grid (the grid of the result's ``pressure_pa``)."""
+        _x, _y, cells = _node_cells(self.mesh)
+        return self.mesh.level[cells].astype(np.uint8)
+
 
 class LocalForceBalance:
     """(F, M_pitch, M_roll) of a cell pressure field, as :class:`.balance.ForceBalance` on
@@ -264,16 +270,22 @@ def _criteria(setup: LocalSetup, P, theta, criterion):
     return out
 
 
-def _on_nodes(setup: LocalSetup, P, theta):
-    """Cell pressures and the gap on the finest level's uniform node grid (for plots):
-    (x_m, y_m, P (ny, nx), gap (ny, nx)); P piecewise constant per cell, 1 on the edge."""
-    mesh = setup.mesh
+def _node_cells(mesh: LocalMesh):
+    """The finest level's uniform node grid (x_m (nx,), y_m (ny,)) and the cell holding each
+    node, (ny, nx) (the last row and column: the cells before them)."""
     loc = Locator(mesh)
     x = mesh.x_at(np.arange(loc.nux + 1) / float(1 << loc.top))
     y = mesh.y_at(np.arange(loc.nuy + 1) / float(1 << loc.top))
     ux = np.minimum(np.arange(x.size), loc.nux - 1)
     uy = np.minimum(np.arange(y.size), loc.nuy - 1)
-    c = loc.find(ux[None, :] + 0 * uy[:, None], uy[:, None] + 0 * ux[None, :])
+    return x, y, loc.find(ux[None, :] + 0 * uy[:, None], uy[:, None] + 0 * ux[None, :])
+
+
+def _on_nodes(setup: LocalSetup, P, theta):
+    """Cell pressures and the gap on the finest level's uniform node grid (for plots):
+    (x_m, y_m, P (ny, nx), gap (ny, nx)); P piecewise constant per cell, 1 on the edge."""
+    mesh = setup.mesh
+    x, y, c = _node_cells(mesh)
     Pn = P[c]
     Pn[[0, -1], :] = 1.0
     Pn[:, [0, -1]] = 1.0
