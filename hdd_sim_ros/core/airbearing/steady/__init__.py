@@ -10,7 +10,9 @@ Modules
     Reynolds LU) and the attitude sensitivities.
 :mod:`.local_flight`
     :func:`~.local_flight.solve_attitude_local`: the same Newton on the local adaptive mesh
-    (``solver.grid: local``), refined level by level from a uniform base mesh.
+    (``solver.grid: local``, the accurate default), refined level by level from a uniform
+    base mesh.
 :mod:`.fly`
-    A loaded case mapped onto :func:`~.attitude.solve_attitude` (what the CLI and nodes call).
+    A loaded case mapped onto :func:`~.attitude.solve_attitude` or the local mesh's flight
+    by its solver settings (what the CLI and nodes call).
 """
