@@ -98,9 +98,9 @@ def test_a_local_mesh_flight_records_its_mesh_beside_the_pressure_map(tmp_path):
 
 @pytest.mark.slow
 def test_cml_tfc3_imports_and_flies(capsys):
-    """The real CML design config/cml_cases/tfc3 (from shared/reference/cml_cases) flies (coarse grid here)."""
-    proc = _steady("--cml", ROOT / "config" / "cml_cases" / "tfc3",
-                   "--set", "solver.nx=65", "--set", "solver.ny=65", "--json")
+    """The real CML design config/cml_cases/tfc3 (from shared/reference/cml_cases) flies (the
+    coarse preset here: 65 x 65 uniform, power-law flux)."""
+    proc = _steady("--cml", ROOT / "config" / "cml_cases" / "tfc3", "--set", "solver.preset=coarse", "--json")
     assert proc.returncode == 0, proc.stderr[-2000:]
     out = json.loads(proc.stdout.splitlines()[-1])
     with capsys.disabled():
