@@ -69,7 +69,8 @@ def _mesh_map(path: Path, mesh, x_m, y_m, nodes: int) -> Path:
     cells = PolyCollection(boxes, array=levels, cmap=cmap, norm=BoundaryNorm(np.arange(top + 2) - 0.5, top + 1),
                            linewidths=0)
     ax.add_collection(cells)
-    px_per_mm = 0.75 * 7.5 * DPI / max(x_mm[-1] - x_mm[0], 1e-12)
+    fig.tight_layout()   # the axes' final size, in pixels per mm of slider
+    px_per_mm = ax.get_window_extent().width / max(x_mm[-1] - x_mm[0], 1e-12)
     wide = (x1 - x0) * px_per_mm >= MIN_OUTLINE_PX
     if wide.any():
         ax.add_collection(PolyCollection(boxes[wide], facecolors="none", edgecolors="k", linewidths=0.2,

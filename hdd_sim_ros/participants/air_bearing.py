@@ -192,7 +192,8 @@ class AirBearingParticipant:
     @property
     def step_topics(self):
         """Outputs published for every step from the initial state (the steady flight) on;
-        the pressure map (every ``pressure_every`` steps) and the failure (once) are not."""
+        the pressure map (every ``pressure_every`` steps), the failure and the local mesh
+        (once) are not (:data:`ONCE_TOPICS`)."""
         every_step = [topic for topic, _ in TOPICS if topic not in ONCE_TOPICS]
         return every_step if self.coupled else every_step[:2]
 

@@ -296,31 +296,38 @@ def _bins(lo, hi, origin, width, n):
     return b0, b1
 
 
-def _box_pairs(qs0, qs1, qt0, qt1, A, B, T0, T1, pad):
-    """Unique (query k, slab i) pairs whose boxes [qs0, qs1] x [qt0, qt1] (widened by ``pad``)
+def _bin_widths(A, B, T0, T1, pad):
+    """Bin size (along, across) of :func:`_box_pairs`: the largest slab's extents (at least ``pad``)."""
+    return max(float(np.max(B - A)), pad), max(float(np.max(T1 - T0)), pad)
+
+
+def _box_pairs(qs0, qs1, qt0, qt1, A, B, T0, T1, pad, owner=None):
+    """Unique (owner k, slab i) pairs whose boxes [qs0, qs1] x [qt0, qt1] (widened by ``pad``)
     and [A_i, B_i] x [T0_i, T1_i] share a bin of a grid as coarse as the largest slab: every
     overlapping pair (a superset), found by sorting rather than an (nq, ns) comparison
-    (tfc3's 814 rail and wall edges against the local mesh's 85k faces took seconds)."""
+    (tfc3's 814 rail and wall edges against the local mesh's 85k faces took seconds).
+    ``owner`` (nq,): whose each query box is (several boxes of one edge); default the box itself."""
     ns = A.size
-    ws, wt = max(float(np.max(B - A)), pad), max(float(np.max(T1 - T0)), pad)
+    ws, wt = _bin_widths(A, B, T0, T1, pad)
     s_org, t_org = float(A.min()), float(T0.min())
     nbs = int((float(B.max()) - s_org) // ws) + 1
     nbt = int((float(T1.max()) - t_org) // wt) + 1
 
     def entries(s0, s1, t0, t1):
-        """(bin id, owner) of every bin each box meets."""
+        """(bin id, box) of every bin each box meets."""
         i0, i1 = _bins(s0, s1, s_org, ws, nbs)
         j0, j1 = _bins(t0, t1, t_org, wt, nbt)
         ni, nj = np.maximum(i1 - i0 + 1, 0), np.maximum(j1 - j0 + 1, 0)
-        owner, r = _expand(np.zeros(ni.size, np.intp), ni * nj)
-        return (i0[owner] + r // nj[owner]) * nbt + j0[owner] + r % nj[owner], owner
+        box, r = _expand(np.zeros(ni.size, np.intp), ni * nj)
+        return (i0[box] + r // nj[box]) * nbt + j0[box] + r % nj[box], box
 
     slab_bin, slab = entries(A, B, T0, T1)
     o = np.argsort(slab_bin, kind="stable")
     slab_bin, slab = slab_bin[o], slab[o]
     q_bin, q = entries(qs0 - pad, qs1 + pad, qt0 - pad, qt1 + pad)
     k, at = _expand(np.searchsorted(slab_bin, q_bin, "left"), np.searchsorted(slab_bin, q_bin, "right"))
-    key = np.unique(q[k] * ns + slab[at])
+    q = q[k] if owner is None else owner[q[k]]
+    key = np.unique(q * ns + slab[at])
     return key // ns, key % ns
 
 
@@ -329,16 +336,14 @@ def _edge_slab_pairs(seg, A, B, T0, T1, pad):
     longer than a bin (:func:`_box_pairs`), so a long oblique edge meets the bins along it,
     not those of its bounding box."""
     s1, t1, s2, t2 = seg.T
-    ws, wt = max(float(np.max(B - A)), pad), max(float(np.max(T1 - T0)), pad)
+    ws, wt = _bin_widths(A, B, T0, T1, pad)
     n = np.ceil(np.maximum(np.abs(s2 - s1) / ws, np.abs(t2 - t1) / wt)).astype(np.intp) + 1
     e, j = _expand(np.zeros(n.size, np.intp), n)
     u0, u1 = j / n[e], (j + 1) / n[e]
     sa, sb = s1[e] + (s2 - s1)[e] * u0, s1[e] + (s2 - s1)[e] * u1
     ta, tb = t1[e] + (t2 - t1)[e] * u0, t1[e] + (t2 - t1)[e] * u1
-    piece, slab = _box_pairs(np.minimum(sa, sb), np.maximum(sa, sb), np.minimum(ta, tb), np.maximum(ta, tb),
-                             A, B, T0, T1, pad)
-    key = np.unique(e[piece] * A.size + slab)
-    return key // A.size, key % A.size
+    return _box_pairs(np.minimum(sa, sb), np.maximum(sa, sb), np.minimum(ta, tb), np.maximum(ta, tb),
+                      A, B, T0, T1, pad, owner=e)
 
 
 def _slabs(seg_lo, seg_hi, clo, chi, seg, t_extra, s_extra, uniform_along, crosspts, m,

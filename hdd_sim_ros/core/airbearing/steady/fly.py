@@ -13,7 +13,7 @@ the coupled node) asks :func:`fly_case` for it (``tensor=True``). The physics op
 """
 from __future__ import annotations
 
-from hdd_sim_ros.core.airbearing.design.slider_file import solver_settings
+from hdd_sim_ros.core.airbearing.design.slider_file import LOCAL_MESH_KEYS, solver_settings
 from hdd_sim_ros.core.airbearing.steady.attitude import solve_attitude
 
 ADAPTIVE_CRITERION = "pressure+geometry"
@@ -60,7 +60,7 @@ def fly_case(case, tensor: bool = False, **options):
     kwargs.update(options)
     if s.get("grid") == "local":     # the local adaptive mesh (local_flight.py, issue 12)
         from hdd_sim_ros.core.airbearing.steady.local_flight import LocalMeshOptions, solve_attitude_local
-        local = LocalMeshOptions(**{k: s[k] for k in ("criterion", "ratio", "levels") if k in s})
+        local = LocalMeshOptions(**{k: s[k] for k in LOCAL_MESH_KEYS if k in s})
         kwargs.pop("grid_options", None)
         kwargs.pop("sequencing", None)
         return solve_attitude_local(case.geometry, case.conditions, local, **kwargs)
