@@ -177,6 +177,29 @@ def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
     assert all(p.stat().st_size > 0 for p in paths)
 
 
+def test_local_flight_takes_the_design_files_reynolds_tolerance(monkeypatch):
+    """``solver.reynolds_tolerance`` reaches the local flight's final mesh (it was a
+    TypeError from ``fly_case``), and the cold start on the coarser mesh keeps its own
+    looser tolerances (:data:`.local_flight.START_TOLERANCES`)."""
+    import hdd_sim_ros.core.airbearing.steady.local_flight as lf
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+    seen = []
+    build = lf.LevelProblem.build
+
+    def spy(setup, balance, conditions, tol, max_iter, reynolds_tol=1e-8):
+        seen.append((setup.mesh.n, tol, reynolds_tol))
+        return build(setup, balance, conditions, tol, max_iter, reynolds_tol)
+    monkeypatch.setattr(lf.LevelProblem, "build", spy)
+    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": 257, "solver.ny": 257, "solver.levels": 1,
+                               "solver.ratio": 0.2, "solver.reynolds_tolerance": 1e-6})
+    r = fly_case(case)
+    assert r.converged, r.message
+    assert seen[0][1:] == lf.START_TOLERANCES and seen[0][0] == 64 * 64
+    assert seen[-1][1:] == (1e-4, 1e-6) and seen[-1][0] == r.local_mesh.mesh.n
+    with pytest.raises(ValueError, match="reynolds_tol"):
+        lf.solve_attitude_local(case.geometry, case.conditions, reynolds_tol=0.0)
+
+
 class _Wavy:
     """A smooth slider (no rails): a 5 nm sinusoidal recess, so the level boundaries, not rail
     edges inside cells, are what a refinement changes."""

@@ -28,7 +28,10 @@ from hdd_sim_ros.core.airbearing.steady.balance import LevelProblem, LevelResult
 log = logging.getLogger(__name__)
 
 KRYLOV_RTOL = 1e-4
-"""Relative tolerance of the preconditioned GMRES of a Newton-Krylov step."""
+"""Smallest relative tolerance (forcing term) of the preconditioned GMRES of a Newton-Krylov
+step (:func:`forcing`)."""
+KRYLOV_ETA_MAX = 1e-2
+"""Largest forcing term: the first Newton-Krylov steps, far from the solution."""
 STALL_ALPHA = 0.05
 """Two fresh Newton steps in a row damped below this end the coupled Newton (stalled)."""
 NEAR_REFRESH = 1e-3
@@ -41,6 +44,12 @@ limiter's stall (femto, graded 193 x 193 at 7200 rpm: each fresh step there was 
 1/2 with contraction 1/2, the update halving from 2e-4 to 3e-6 in 16 fresh steps, then
 stuck; the fallback attitude Newton took minutes, its Reynolds solves running to 60
 iterations). FH at the first such step and after 16: 10.6333 nm both."""
+STIFFNESS_REUSE = 1e-3
+"""A converged level whose last fresh linearisation was this close (its Newton update's
+max|dP|) reports that linearisation's total derivative as the stiffness instead of forming
+it again at the solution: its entries then differ by <= 2e-4 relative (pico taper-flat and
+femto, graded 129 and local 257 / 1), and the femto's local flight saves 0.08-0.11 s of
+1.3 s. :data:`NEAR_REFRESH` makes a final level refresh its LU this close."""
 KRYLOV_MAXITER = 15
 """GMRES iterations (each one LU solve) before the LU is refreshed instead: an LU with its
 sensitivities costs about 30 solves on 129..257 grids."""
@@ -124,9 +133,17 @@ class _Bordered:
         self.minus_y = _dP
         self.B, Dd = sensitivities(setup, bal, theta, P, nun, coeffs)
         self.X = self.lu.solve(self.B)
-        self.C = pressure_weights(bal, P, theta)[:nun] / scale[:nun, None]
+        w = pressure_weights(bal, P, theta)
+        self.C = w[:nun] / scale[:nun, None]
         self.D = Dd[:nun] / scale[:nun, None]
         self.S = self.D - self.C @ self.X
+        self.total = Dd - w @ self.X   # (3, nun) d(F, M)/d theta here, unscaled (the stiffness)
+
+    def stiffness(self):
+        """(3, 3) d(F, M_pitch, M_roll)/d(fh, pitch, roll) at this linearisation's point."""
+        Jac = np.zeros((3, 3))
+        Jac[:, :self.total.shape[1]] = self.total
+        return Jac
 
     def step(self, R, f, minus_y=None):
         """Newton (or chord) step (dP, dtheta[:nun]) for residuals R, f (scaled)."""
@@ -204,7 +221,9 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
     for it in range(1, max_iter + 1):
         if np.all(np.abs(f) < tol) and np.max(np.abs(dP)) < tol_p:
             P = P + dP
-            Jac = _stiffness(setup, bal, theta, P, lin.lu, nun) if stiffness else None
+            Jac = None
+            if stiffness:   # the fresh LU's own where it was formed this close
+                Jac = lin.stiffness() if lin_du < STIFFNESS_REUSE else _stiffness(setup, bal, theta, P, lin.lu, nun)
             return LevelResult(theta, P, it - 1, True, "converged", Jac)
         # step limits: fh in [0.5, 2] x fh, no pressure drops by more than 80 %
         dnorm = size(dP, dth)
@@ -273,7 +292,7 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
             nk = None
             if not (stiffness and du < NEAR_REFRESH <= lin_du):
                 _R, A = residual_and_jacobian(setup, face_coefficients(setup, *theta), P)
-                nk = lin.krylov_step(A, R, f, (dPn, dthn), wth)
+                nk = lin.krylov_step(A, R, f, (dPn, dthn), wth, rtol=forcing(contraction))
             if nk is not None:
                 dP, dth, kit = nk
                 last = "krylov"
@@ -282,6 +301,17 @@ def fly_coupled(problem: LevelProblem, theta, P, tol_p=1e-8, stiffness=True) -> 
                 lin, dP, dth, lin_du = linearise(theta, P, R, f)
                 last = "fresh"
     return LevelResult(theta, P, max_iter, False, f"coupled Newton: no convergence in {max_iter} iterations")
+
+
+def forcing(contraction):
+    """Relative GMRES tolerance of the next Newton-Krylov step: Eisenstat and Walker's
+    choice 2 (SIAM J. Sci. Comput. 17, 1996: eta = 0.9 (|F_k| / |F_k-1|)^2) with the ratio
+    of successive steps (``contraction``) for the residual ratio, clipped to
+    [:data:`KRYLOV_RTOL`, :data:`KRYLOV_ETA_MAX`] (at most 0.1, where their safeguard
+    against a sudden drop never acts): loose far from the solution, where a tight solve
+    buys nothing (femto, local 257 / 1: 43 GMRES iterations in 4 steps at 1e-4 throughout,
+    25 with this, same FH), tight near it."""
+    return float(min(KRYLOV_ETA_MAX, max(KRYLOV_RTOL, 0.9 * contraction ** 2)))
 
 
 def _stiffness(setup, bal, theta, P, lu, nun):

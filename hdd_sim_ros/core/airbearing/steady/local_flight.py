@@ -202,6 +202,12 @@ start 1.3 s, 10.5286 nm (27k nodes: its lower max eps flags more). Not below 64 
 where the femto's cold flight may fail (README)."""
 
 
+START_TOLERANCES = (1e-2, 1e-4)
+"""(balance, pressure update) tolerances of the cold start on the coarser mesh (at least
+the run's): its solution only flags cells and starts the refined mesh, whose FH differs
+from it by ~10 % (femto, 64 cells: 11.9 against 10.5 nm), so it stops at 1 % balance."""
+
+
 def coarse_start_mesh(base: LocalMesh):
     """The cold-start mesh of ``base`` (a uniform base mesh): its every other line, or None
     (:data:`SEQUENCE_MIN_CELLS`)."""
@@ -298,12 +304,13 @@ def _on_nodes(setup: LocalSetup, P, theta):
 
 def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = LocalMeshOptions(), grid=(193, 193),
                          initial=None, forces=None, shear_moment=None, tol: float = 1e-4, *, velocity=None,
-                         max_iter: int = 40, scheme: str = "tvd") -> AttitudeResult:
+                         max_iter: int = 40, scheme: str = "tvd", reynolds_tol: float = 1e-8) -> AttitudeResult:
     """Steady flying attitude on the local adaptive mesh (module docstring).
 
     grid : (nx, ny) nodes of the uniform grid the finest level corresponds to: the base
         mesh has (n - 1) / 2^levels cells (:meth:`LocalMeshOptions.base_cells`)
-    Other arguments as :func:`.attitude.solve_attitude`. The result's ``pressure_pa`` and
+    Other arguments as :func:`.attitude.solve_attitude` (``reynolds_tol``: the final
+    mesh's pressure updates; the cold start's, :data:`START_TOLERANCES`). The result's ``pressure_pa`` and
     ``gap_m`` are on the finest level's uniform node grid (cell values), ``local_mesh``
     holds the mesh and its cell pressures.
     """
@@ -319,13 +326,16 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
     iters, level, setup, problem = 0, None, None, None
     tol1 = None
 
-    def fly(mesh, scheme_k, start, final):
+    if not reynolds_tol > 0:
+        raise ValueError(f"reynolds_tol: must be > 0, got {reynolds_tol!r}")
+
+    def fly(mesh, scheme_k, start, final, tolerances=(tol, reynolds_tol)):
         """Fly ``mesh``: cold (``start`` None) or from ``start(setup) -> P``."""
         setup = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
                                  mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
                                  slip=conditions.slip, h_ref_m=h_ref, scheme=scheme_k, interface=options.interface)
         problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
-                                     conditions, tol, max_iter)
+                                     conditions, tolerances[0], max_iter, tolerances[1])
         P0 = None if start is None else start(setup)
         level = fly_attitude_newton(problem, theta, None) if P0 is None else \
             fly_level(problem, theta, P0, final=final)
@@ -339,7 +349,8 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
 
     coarse = coarse_start_mesh(mesh)
     if coarse is not None:   # the cold start on a coarser mesh (grid sequencing)
-        setup, problem, level = fly(coarse, "power_law", None, False)
+        setup, problem, level = fly(coarse, "power_law", None, False,
+                                    tuple(max(a, b) for a, b in zip((tol, reynolds_tol), START_TOLERANCES)))
         iters += level.iterations
         if level.converged:
             theta = level.theta
