@@ -22,8 +22,11 @@
 
 The Reynolds system of a mesh is :class:`.local_assembly.LocalSetup` (the tensor grid's
 face fluxes, conservative flux matching between levels); its LU is the same sparse direct
-solve as on the tensor grid (``factor_solve``: measured 5-15 % of a flight, see the bench,
-so no multigrid). Loads integrate the cell pressures (midpoint rule); the shear moment's
+solve as on the tensor grid (``factor_solve``), picked over multigrid by measurement
+(``bench/linear_solver.py``, the femto's final system of 27k unknowns: an LU 0.14 s and
+4.4 ms per solve; pyamg's smoothed aggregation or AIR hierarchy 0.15-0.36 s to set up and
+then 18-32 GMRES iterations, 0.09-0.13 s, per solve; the coupled Newton's steps reuse
+one LU for several solves). Loads integrate the cell pressures (midpoint rule); the shear moment's
 Couette part uses the cell-centre gap, its Poiseuille part the faces' strip integrals
 (:meth:`.local_assembly.LocalSetup.poiseuille_force`). A base of >= 2 x
 :data:`SEQUENCE_MIN_CELLS` cells is cold-started on its every other line, which also flags
