@@ -1,8 +1,8 @@
 """Steady flight on the local adaptive mesh (reference 7.2.4, Fig. 7.3).
 
-1. Fly on the uniform base mesh (the attitude Newton of :func:`.attitude.fly_attitude_newton`,
-   cold start); a base of >= 128 cells per direction on its every other line instead,
-   whose solution flags the base for step 2 (:data:`SEQUENCE_MIN_CELLS`).
+1. Fly on the uniform base mesh from ambient pressure (:func:`_cold_start`: a Reynolds solve,
+   then the coupled Newton); a base of >= 128 cells per direction on its every other line
+   instead, whose solution flags the base for step 2 (:data:`SEQUENCE_MIN_CELLS`).
 2. ``levels`` times: the criterion of reference eq. 7.12 (``pressure``: the cell pressure
    gradient, ambient at the edge; ``geometry``: the gradient of ln h, as
    :func:`.grid.geometry_features`, so a step onto a shallow pad counts as much as a deep
@@ -44,6 +44,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
+from hdd_sim_ros.core.airbearing.reynolds.equation import settled, solve_reynolds
+from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients
 from hdd_sim_ros.core.airbearing.reynolds.grid import graded_coords
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import INTERFACES, LocalSetup
 from hdd_sim_ros.core.airbearing.reynolds.local_mesh import (LocalMesh, Locator, cell_gradients, mesh_faces,
@@ -211,6 +213,21 @@ the run's): its solution only flags cells and starts the refined mesh, whose FH 
 from it by ~10 % (femto, 64 cells: 11.9 against 10.5 nm), so it stops at 1 % balance."""
 
 
+def _cold_start(problem: LevelProblem, theta):
+    """Fly a mesh from ambient pressure: one Reynolds solve at ``theta``, then the coupled
+    Newton from it (:func:`.attitude.fly_level`, which falls back to the attitude Newton);
+    the attitude Newton from the start if that solve does not settle. Femto, 64-cell start:
+    5 LUs instead of the attitude Newton's 10 (a Reynolds solve per attitude iterate),
+    ~60 ms of a 1.1 s flight; same attitude to the start's 1 % balance."""
+    try:
+        sol = solve_reynolds(problem.setup, face_coefficients(problem.setup, *theta), None, tol=problem.reynolds_tol)
+    except ValueError:
+        sol = None
+    if sol is None or not settled(sol):
+        return fly_attitude_newton(problem, theta, None)
+    return fly_level(problem, theta, sol.P, final=False)
+
+
 def coarse_start_mesh(base: LocalMesh):
     """The cold-start mesh of ``base`` (a uniform base mesh): its every other line, or None
     (:data:`SEQUENCE_MIN_CELLS`)."""
@@ -340,8 +357,7 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
         problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
                                      conditions, tolerances[0], max_iter, tolerances[1])
         P0 = None if start is None else start(setup)
-        level = fly_attitude_newton(problem, theta, None) if P0 is None else \
-            fly_level(problem, theta, P0, final=final)
+        level = _cold_start(problem, theta) if P0 is None else fly_level(problem, theta, P0, final=final)
         return setup, problem, level
 
     def carried(old, level):
