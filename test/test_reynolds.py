@@ -156,6 +156,42 @@ def test_newton_jacobian_equals_dense_finite_difference(slip):
     assert np.max(np.abs(J.toarray() - Jd)) < 1e-6 * np.max(np.abs(Jd))
 
 
+def test_kept_fill_ordering_factors_the_same_pattern_to_round_off():
+    """A second LU of one pattern takes the ordering kept from the first (no new
+    minimum-degree pass) and solves like a fresh LU (1e-12 relative); a matrix of another
+    pattern is factored afresh and its own ordering kept."""
+    from hdd_sim_ros.core.airbearing.reynolds.equation import FillOrdering, factor_solve
+    geo = Recess(lambda x, y: np.where((x > 3e-4) & (y > 4e-4), 2e-7, 0.0))
+    rng = np.random.default_rng(3)
+
+    def jacobian(nx, ny, scheme="tvd"):
+        g = make_grid(geo, nx, ny)
+        st = ReynoldsSetup(sample_gap(geo, g), 20 + rng.random((ny, nx - 1)), rng.random((ny - 1, nx)) - 0.5,
+                           PA, 68e-9, MU, "fukui_kaneko", 10e-9, scheme=scheme)
+        R, J = residual_and_jacobian(st, face_coefficients(st, 10e-9, 50e-6, 2e-6), 0.5 + 2 * rng.random(nx * ny))
+        return st, R, J
+
+    st, R, J = jacobian(17, 13)
+    ordering = st.pattern.ordering
+    assert isinstance(ordering, FillOrdering) and ordering.order(J) is None
+    _lu, first = factor_solve(J, R, "MMD_AT_PLUS_A", ordering)
+    q = ordering.order(J)
+    assert q is not None and sorted(q) == list(range(J.shape[0]))
+    R2, J2 = residual_and_jacobian(st, face_coefficients(st, 11e-9, 40e-6, 1e-6), 0.5 + 2 * rng.random(J.shape[0]))
+    lu2, kept = factor_solve(J2, R2, "MMD_AT_PLUS_A", ordering)
+    lu_fresh, fresh = factor_solve(J2, R2, "MMD_AT_PLUS_A")
+    assert type(lu2).__name__ == "_PermutedLU"
+    assert np.max(np.abs(kept - fresh)) <= 1e-12 * np.max(np.abs(fresh))
+    B = rng.random((J.shape[0], 3))   # several right-hand sides, as the sensitivities
+    X, X_fresh = lu2.solve(B), lu_fresh.solve(B)
+    assert np.max(np.abs(X - X_fresh)) <= 1e-12 * np.max(np.abs(X_fresh))
+    _st, R3, J3 = jacobian(15, 11)
+    assert ordering.order(J3) is None
+    _lu, other = factor_solve(J3, R3, "MMD_AT_PLUS_A", ordering)
+    assert np.allclose(J3 @ other, -R3, atol=1e-10 * np.abs(R3).max())
+    assert ordering.order(J3) is not None and ordering.order(J2) is None
+
+
 def _taper_flat_load(n):
     taper = Recess(lambda x, y: np.maximum(0.0, 5e-3 * (1.5e-4 - x)))
     g = make_grid(taper, n, n)

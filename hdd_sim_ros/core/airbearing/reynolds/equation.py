@@ -200,6 +200,7 @@ class _Pattern:
         self.indices = (ucols + offs[ukey % no]).astype(np.int32)
         self.indptr = np.searchsorted(ucols, np.arange(self.n + 1)).astype(np.int32)
         self.nnz = ukey.size
+        self.ordering = FillOrdering()
 
     def csc(self, data_full):
         data = np.bincount(self.inverse, weights=data_full[self.keep], minlength=self.nnz)
@@ -463,18 +464,70 @@ def residual_and_jacobian(setup: ReynoldsSetup, coeffs: FaceCoefficients, P,
     return R, pat.csc(data)
 
 
-def factor_solve(Jm, R, permc_spec):
+class FillOrdering:
+    """The fill-reducing ordering of one Jacobian sparsity pattern, kept from its first
+    minimum-degree LU (:func:`factor_solve`) so that later LUs of the pattern skip the
+    ordering: they factor the symmetrically permuted matrix in its natural order, with the
+    same fill (femto, local mesh 257 / 1, 27k unknowns: 105 instead of 131 ms per LU).
+    A pattern object holds one (``pattern.ordering``); a matrix of another structure is
+    factored afresh and its ordering kept instead."""
+
+    def __init__(self):
+        self._kept = None   # (indptr, indices, q): the pattern, and the LU is of A[q][:, q]
+
+    def order(self, Jm):
+        """q of ``Jm``'s pattern, or None if it is not the kept one."""
+        if self._kept is None:
+            return None
+        indptr, indices, q = self._kept
+        same = (Jm.indptr is indptr and Jm.indices is indices) or \
+            (np.array_equal(Jm.indptr, indptr) and np.array_equal(Jm.indices, indices))
+        return q if same else None
+
+    def keep(self, Jm, perm_c):
+        """Keep the column permutation of a SuperLU factorization of ``Jm``."""
+        self._kept = (Jm.indptr, Jm.indices, np.argsort(perm_c))
+
+
+class _PermutedLU:
+    """An LU of A[q][:, q] solving with A (``solve`` of a SuperLU object, 1-D or 2-D)."""
+
+    def __init__(self, lu, q):
+        self._lu, self._q = lu, q
+
+    def solve(self, b):
+        b = np.asarray(b)
+        x = np.empty_like(b, dtype=float)
+        x[self._q] = self._lu.solve(np.ascontiguousarray(b[self._q]))
+        return x
+
+
+_DIAGONAL_PIVOTS = dict(diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
+
+
+def factor_solve(Jm, R, permc_spec, ordering: FillOrdering | None = None):
     """LU of the Jacobian and the Newton update.
 
     Fast path: minimum-degree ordering of A^T + A with diagonal pivots (the power-law
-    Jacobian is diagonally dominant; 2-3x less fill than COLAMD on these grids); falls
-    back to COLAMD with partial pivoting if the update is not finite."""
+    Jacobian is diagonally dominant; 2-3x less fill than COLAMD on these grids), the
+    ordering taken from ``ordering`` when it holds this pattern's (and kept there
+    otherwise); falls back to COLAMD with partial pivoting if the update is not finite."""
     if permc_spec == "MMD_AT_PLUS_A":
+        q = None if ordering is None else ordering.order(Jm)
+        if q is not None:
+            try:
+                lu = _PermutedLU(spla.splu(Jm[q][:, q].tocsc(), permc_spec="NATURAL", **_DIAGONAL_PIVOTS), q)
+                dP = -lu.solve(R)
+                if np.all(np.isfinite(dP)):
+                    return lu, dP
+            except RuntimeError:
+                pass
         try:
-            lu = spla.splu(Jm, permc_spec=permc_spec, diag_pivot_thresh=0.0,
-                           options=dict(SymmetricMode=True))
+            lu = spla.splu(Jm, permc_spec=permc_spec, **_DIAGONAL_PIVOTS)
             dP = -lu.solve(R)
             if np.all(np.isfinite(dP)):
+                if ordering is not None:
+                    ordering.keep(Jm, lu.perm_c)
                 return lu, dP
         except RuntimeError:
             pass
@@ -536,7 +589,7 @@ def solve_reynolds(setup: ReynoldsSetup, coeffs: FaceCoefficients, P0=None, *,
     lu, du = None, np.inf
     stalled = 0
     for it in range(1, max_iter + 1):
-        lu, dP = factor_solve(Jm, R, permc_spec)
+        lu, dP = factor_solve(Jm, R, permc_spec, getattr(setup.pattern, "ordering", None))
         du = float(np.max(np.abs(dP)))
         # keep P > 0: at most a 80 % drop of any node per step
         neg = dP < -0.8 * P
@@ -560,7 +613,7 @@ def solve_reynolds(setup: ReynoldsSetup, coeffs: FaceCoefficients, P0=None, *,
     return ReynoldsSolution(P, max_iter, False, du, float(rn), lu)
 
 
-__all__ = ["ReynoldsSetup", "FaceCoefficients", "Storage", "ReynoldsSolution",
+__all__ = ["ReynoldsSetup", "FaceCoefficients", "FillOrdering", "Storage", "ReynoldsSolution",
            "face_coefficients", "residual_and_jacobian", "residual_theta_derivative",
            "solve_reynolds", "squeeze_storage", "tvd_face_value", "SCHEMES", "LIMITER_STALL", "settled",
            "power_law"]

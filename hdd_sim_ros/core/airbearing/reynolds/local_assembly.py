@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.airbearing.reynolds.equation import residual_and_jacobian, residual_theta_derivative
+from hdd_sim_ros.core.airbearing.reynolds.equation import FillOrdering, residual_and_jacobian, residual_theta_derivative
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import TOUCHING, FaceCoefficients
 from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
 from hdd_sim_ros.core.airbearing.reynolds.flow_factor import flow_factor
@@ -380,6 +380,7 @@ class _UnknownPattern:
 
     n: int
     boundary: np.ndarray
+    ordering: FillOrdering = field(default_factory=FillOrdering)
 
 
 @dataclass(frozen=True, eq=False)

@@ -310,7 +310,7 @@ class TransientReynolds:
         if exact and not tr.fresh:
             R, Jm = residual_and_jacobian(self.setup, tr.coeffs, tr.solution.P, tr.storage)
             try:
-                self._lu = factor_solve(Jm, R, "MMD_AT_PLUS_A")[0]
+                self._lu = factor_solve(Jm, R, "MMD_AT_PLUS_A", self.setup.pattern.ordering)[0]
             except ValueError as exc:
                 raise FilmStepFailed(str(exc), tr.dt_s, tr.theta, float(np.linalg.norm(R))) from None
             tr.fresh = True

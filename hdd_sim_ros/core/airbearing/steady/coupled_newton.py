@@ -129,7 +129,7 @@ class _Bordered:
     def __init__(self, setup, bal, theta, P, R, scale, nun):
         coeffs = face_coefficients(setup, *theta, derivatives=True)
         _R, A = residual_and_jacobian(setup, coeffs, P)
-        self.lu, _dP = factor_solve(A, R, "MMD_AT_PLUS_A")
+        self.lu, _dP = factor_solve(A, R, "MMD_AT_PLUS_A", setup.pattern.ordering)
         self.minus_y = _dP
         self.B, Dd = sensitivities(setup, bal, theta, P, nun, coeffs)
         self.X = self.lu.solve(self.B)
@@ -328,7 +328,7 @@ def _stiffness(setup, bal, theta, P, lu, nun):
         if np.max(np.abs(dX)) <= 1e-7 * np.max(np.abs(X)):
             break
     else:  # the LU is from too far away: factor A here
-        X = factor_solve(A, np.zeros(A.shape[0]), "MMD_AT_PLUS_A")[0].solve(B)
+        X = factor_solve(A, np.zeros(A.shape[0]), "MMD_AT_PLUS_A", setup.pattern.ordering)[0].solve(B)
     log.debug("stiffness: %d refinement steps", k + 1)
     Jac = np.zeros((3, 3))
     Jac[:, :nun] = Dd - pressure_weights(bal, P, theta) @ X
