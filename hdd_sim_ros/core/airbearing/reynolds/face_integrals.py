@@ -326,8 +326,12 @@ def _box_pairs(qs0, qs1, qt0, qt1, A, B, T0, T1, pad, owner=None):
     slab_bin, slab = slab_bin[o], slab[o]
     q_bin, q = entries(qs0 - pad, qs1 + pad, qt0 - pad, qt1 + pad)
     k, at = _expand(np.searchsorted(slab_bin, q_bin, "left"), np.searchsorted(slab_bin, q_bin, "right"))
-    q = q[k] if owner is None else owner[q[k]]
-    key = np.unique(q * ns + slab[at])
+    q, i = q[k], slab[at]
+    # sharing a bin, not overlapping: dropped before the unique pass (tfc3 on the local
+    # mesh: most of the candidates, and the sort of them was 2/3 of this function's time)
+    hit = (qs0[q] - pad <= B[i]) & (qs1[q] + pad >= A[i]) & (qt0[q] - pad <= T1[i]) & (qt1[q] + pad >= T0[i])
+    q, i = q[hit], i[hit]
+    key = np.unique((q if owner is None else owner[q]) * ns + i)
     return key // ns, key % ns
 
 
