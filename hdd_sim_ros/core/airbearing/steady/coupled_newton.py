@@ -50,6 +50,11 @@ max|dP|) reports that linearisation's total derivative as the stiffness instead 
 it again at the solution: its entries then differ by <= 2e-4 relative (pico taper-flat and
 femto, graded 129 and local 257 / 1), and the femto's local flight saves 0.08-0.11 s of
 1.3 s. :data:`NEAR_REFRESH` makes a final level refresh its LU this close."""
+STIFFNESS_REFINEMENT = 1e-5
+"""The stiffness's iterative refinement (:func:`_stiffness`) stops when its correction to
+dP/dtheta is below this relative to the largest entry: the stiffness then differs from
+the 1e-7 one by 2e-8 relative (pico taper-flat, accurate preset, whose final mesh saves
+two refinements of three 113k-unknown solves, ~0.3 s)."""
 KRYLOV_MAXITER = 15
 """GMRES iterations (each one LU solve) before the LU is refreshed instead: an LU with its
 sensitivities costs about 30 solves on 129..257 grids."""
@@ -325,7 +330,7 @@ def _stiffness(setup, bal, theta, P, lu, nun):
     for k in range(12):  # noqa: B007 (k counts the steps, logged after the loop)
         dX = lu.solve(B - A @ X)
         X += dX
-        if np.max(np.abs(dX)) <= 1e-7 * np.max(np.abs(X)):
+        if np.max(np.abs(dX)) <= STIFFNESS_REFINEMENT * np.max(np.abs(X)):
             break
     else:  # the LU is from too far away: factor A here
         X = factor_solve(A, np.zeros(A.shape[0]), "MMD_AT_PLUS_A", setup.pattern.ordering)[0].solve(B)
