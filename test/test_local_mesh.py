@@ -62,6 +62,18 @@ def _positions(st):
     return X / L_M, Y / L_M
 
 
+def test_unique_inverse_is_numpys():
+    """The pattern's one-sort unique (local_assembly._unique_inverse) gives np.unique's
+    values and inverse, on empty, repeated and random keys."""
+    from hdd_sim_ros.core.airbearing.reynolds.local_assembly import _unique_inverse
+    rng = np.random.default_rng(0)
+    for key in (np.zeros(0, np.int64), np.full(5, 3, np.int64), rng.integers(0, 40, 999).astype(np.int64),
+                np.sort(rng.integers(0, 10**9, 500)).astype(np.int64)):
+        u, inv = _unique_inverse(key)
+        u_np, inv_np = np.unique(key, return_inverse=True)
+        assert np.array_equal(u, u_np) and np.array_equal(inv, inv_np.ravel())
+
+
 def test_local_mesh_tiles_the_slider_two_to_one():
     m = _mesh()
     assert np.isclose(m.area_m2().sum(), L_M * W_M, rtol=1e-14)

@@ -288,6 +288,19 @@ def _far(mesh, loc, node, axis, t0, t1, s_node, cell_of, cen, low, direction, mf
     return far, pos
 
 
+def _unique_inverse(key):
+    """``np.unique(key, return_inverse=True)`` by one stable sort: the keys come in long
+    sorted runs (face by face), which the stable sort merges (femto's 257 / 1 mesh: 490k
+    keys in 17 instead of 36 ms)."""
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    new = np.ones(ks.size, bool)
+    new[1:] = ks[1:] != ks[:-1]
+    inverse = np.empty(key.size, np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return ks[new], inverse
+
+
 class _ExtPattern:
     """Index pattern of the extended system, duck-typed for :func:`.equation.residual_and_jacobian`
     (``a, b, aa, bb, n, boundary, wide, csc``), and the map of its Jacobian entries onto the
@@ -324,7 +337,7 @@ class _ExtPattern:
         idx = np.repeat(start - np.cumsum(cnt) + cnt, cnt) + np.arange(cnt.sum())
         out_r, out_c, wgt = own[src], Tc.indices[idx], Tc.data[idx]
         key = out_c.astype(np.int64) * n_u + out_r
-        ukey, inv = np.unique(key, return_inverse=True)
+        ukey, inv = _unique_inverse(key)
         self.n_u = n_u
         self.src, self.wgt, self.inverse = src, wgt, inv
         self.nnz = ukey.size
