@@ -170,6 +170,15 @@ def test_disk_velocity_is_a_rigid_rotation_about_the_disk_centre():
     assert (float(Uc), float(Vc)) == pytest.approx((om * R * np.cos(sk), -om * R * np.sin(sk)))
 
 
+def test_newton_krylov_forcing_is_eisenstat_walkers_choice_two_clipped():
+    """eta = 0.9 (contraction)^2 (Eisenstat & Walker 1996, choice 2, gamma 0.9, alpha 2),
+    within [KRYLOV_RTOL, KRYLOV_ETA_MAX]: loose far from the solution, tight near it."""
+    from hdd_sim_ros.core.airbearing.steady.coupled_newton import KRYLOV_ETA_MAX, KRYLOV_RTOL, forcing
+    assert forcing(0.05) == pytest.approx(0.9 * 0.05 ** 2)
+    assert forcing(0.9) == KRYLOV_ETA_MAX and forcing(1e-3) == KRYLOV_RTOL
+    assert KRYLOV_RTOL < KRYLOV_ETA_MAX <= 0.1
+
+
 @pytest.mark.slow
 def test_newton_krylov_steps_reach_the_same_attitude_as_fresh_lu_steps(monkeypatch):
     """The coupled Newton's GMRES steps (preconditioned by a kept LU) are an accelerator

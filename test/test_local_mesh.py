@@ -212,6 +212,33 @@ def test_local_flight_takes_the_design_files_reynolds_tolerance(monkeypatch):
         lf.solve_attitude_local(case.geometry, case.conditions, reynolds_tol=0.0)
 
 
+@pytest.mark.slow
+def test_local_flight_stiffness_from_the_last_linearisation_is_the_re_formed_one(monkeypatch):
+    """A converged level reports its last fresh linearisation's total derivative as the
+    stiffness when that was formed within STIFFNESS_REUSE (1e-3) of the solution; forming
+    it again at the solution (STIFFNESS_REUSE = 0) gives the same within 1e-3 of the
+    largest entry (measured <= 2e-4) and the same attitude."""
+    import hdd_sim_ros.core.airbearing.steady.coupled_newton as cn
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+    case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": 257, "solver.ny": 257, "solver.levels": 1,
+                               "solver.ratio": 0.2})
+    calls = []
+    real = cn._Bordered.stiffness
+
+    def counted(self):
+        calls.append(1)
+        return real(self)
+    monkeypatch.setattr(cn._Bordered, "stiffness", counted)
+    reused = fly_case(case)
+    assert calls, "the flight did not take its stiffness from the last linearisation"
+    monkeypatch.setattr(cn, "STIFFNESS_REUSE", 0.0)
+    formed = fly_case(case)
+    assert reused.converged and formed.converged
+    assert reused.fh_m == formed.fh_m
+    np.testing.assert_allclose(reused.stiffness, formed.stiffness, rtol=0,
+                               atol=1e-3 * np.abs(formed.stiffness).max())
+
+
 class _Wavy:
     """A smooth slider (no rails): a 5 nm sinusoidal recess, so the level boundaries, not rail
     edges inside cells, are what a refinement changes."""
