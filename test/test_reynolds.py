@@ -192,6 +192,31 @@ def test_kept_fill_ordering_factors_the_same_pattern_to_round_off():
     assert ordering.order(J3) is not None and ordering.order(J2) is None
 
 
+def test_an_in_place_change_of_one_jacobian_cannot_reshape_the_next():
+    """Every Jacobian of a pattern shares its index arrays (read-only): eliminate_zeros on
+    one raises instead of changing the structure of all later ones, and the next Jacobian
+    keeps the pattern's nonzero count. Tensor grid and local mesh alike."""
+    from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup
+    from hdd_sim_ros.core.airbearing.reynolds.local_mesh import refine, uniform_mesh
+    geo = Recess(lambda x, y: np.where((x > 3e-4) & (y > 4e-4), 2e-7, 0.0))
+    g = make_grid(geo, 9, 7)
+    rng = np.random.default_rng(5)
+    tensor = ReynoldsSetup(sample_gap(geo, g), 20 + rng.random((7, 8)), rng.random((6, 9)) - 0.5,
+                           PA, 68e-9, MU, "fukui_kaneko", 10e-9, scheme="tvd")
+    mesh = refine(uniform_mesh(L_M, W_M, 8, 8), rng.random(64) < 0.3)
+    local = LocalSetup.build(geo, mesh, lambda x, y: (20.0 + 0 * x, 0 * x), ambient_pa=PA, mean_free_path_m=68e-9,
+                             viscosity_pa_s=MU, h_ref_m=10e-9, scheme="tvd")
+    for st in (tensor, local):
+        c = face_coefficients(st, 10e-9, 50e-6, 2e-6)
+        P = np.ones(st.pattern.n)
+        _R, J = residual_and_jacobian(st, c, P)
+        J.data[:5] = 0.0
+        with pytest.raises(ValueError, match="read-only"):
+            J.eliminate_zeros()
+        _R, J2 = residual_and_jacobian(st, c, P)
+        assert J2.nnz == J.nnz and np.array_equal(J2.indices, J.indices)
+
+
 def _taper_flat_load(n):
     taper = Recess(lambda x, y: np.maximum(0.0, 5e-3 * (1.5e-4 - x)))
     g = make_grid(taper, n, n)

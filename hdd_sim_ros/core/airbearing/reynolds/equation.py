@@ -199,12 +199,22 @@ class _Pattern:
         ucols = ukey // no
         self.indices = (ucols + offs[ukey % no]).astype(np.int32)
         self.indptr = np.searchsorted(ucols, np.arange(self.n + 1)).astype(np.int32)
+        read_only(self.indices, self.indptr)
         self.nnz = ukey.size
         self.ordering = FillOrdering()
 
     def csc(self, data_full):
+        """The Jacobian of the raw entries; it shares the pattern's (read-only) index arrays."""
         data = np.bincount(self.inverse, weights=data_full[self.keep], minlength=self.nnz)
         return sp.csc_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+
+def read_only(*arrays):
+    """Make a pattern's index arrays read-only: every Jacobian of the pattern shares them, so
+    an in-place sparse operation on one (``eliminate_zeros``) raises instead of silently
+    changing the structure of all later ones."""
+    for a in arrays:
+        a.setflags(write=False)
 
 
 def _phi(z):

@@ -43,7 +43,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.airbearing.reynolds.equation import FillOrdering, residual_and_jacobian, residual_theta_derivative
+from hdd_sim_ros.core.airbearing.reynolds.equation import (FillOrdering, read_only, residual_and_jacobian,
+                                                         residual_theta_derivative)
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import TOUCHING, FaceCoefficients
 from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
 from hdd_sim_ros.core.airbearing.reynolds.flow_factor import flow_factor
@@ -343,6 +344,7 @@ class _ExtPattern:
         self.nnz = ukey.size
         self.indices = (ukey % n_u).astype(np.int32)
         self.indptr = np.searchsorted(ukey // n_u, np.arange(n_u + 1)).astype(np.int32)
+        read_only(self.indices, self.indptr)
         self.owner = ef.owner
 
     def csc(self, data_full):
