@@ -44,6 +44,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity  # noqa: E402
+from hdd_sim_ros.core.airbearing.reynolds.equation import DIAGONAL_PIVOTS  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case, solver_settings  # noqa: E402
@@ -98,9 +99,6 @@ def _best(fn, repeat):
 
 def candidates(J, Jc):
     """name -> set-up function returning a solve function b -> (iterations, converged)."""
-    def lu(matrix, **kw):
-        return lambda: spla.splu(matrix, **kw)
-
     def direct(kw):
         def setup():
             f = spla.splu(J, **kw)
@@ -114,11 +112,10 @@ def candidates(J, Jc):
         return setup
 
     def compact():
-        f = lu(Jc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))()
+        f = spla.splu(Jc, permc_spec="MMD_AT_PLUS_A", **DIAGONAL_PIVOTS)
         return spla.LinearOperator(J.shape, f.solve)
 
-    out = {"SuperLU MMD(A^T+A)": direct(dict(permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                                              options=dict(SymmetricMode=True))),
+    out = {"SuperLU MMD(A^T+A)": direct(dict(permc_spec="MMD_AT_PLUS_A", **DIAGONAL_PIVOTS)),
            "SuperLU COLAMD": direct(dict(permc_spec="COLAMD")),
            "GMRES + power-law LU": preconditioned(compact)}
     try:

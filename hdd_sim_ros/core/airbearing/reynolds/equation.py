@@ -489,10 +489,8 @@ class FillOrdering:
         """q of ``Jm``'s pattern, or None if it is not the kept one."""
         if self._kept is None:
             return None
-        indptr, indices, q = self._kept
-        same = (Jm.indptr is indptr and Jm.indices is indices) or \
-            (np.array_equal(Jm.indptr, indptr) and np.array_equal(Jm.indices, indices))
-        return q if same else None
+        indptr, indices, q = self._kept   # (each Jacobian holds views, never the same arrays)
+        return q if np.array_equal(Jm.indptr, indptr) and np.array_equal(Jm.indices, indices) else None
 
     def keep(self, Jm, perm_c):
         """Keep the column permutation of a SuperLU factorization of ``Jm``."""
@@ -512,7 +510,8 @@ class _PermutedLU:
         return x
 
 
-_DIAGONAL_PIVOTS = dict(diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
+DIAGONAL_PIVOTS = dict(diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
+"""``splu`` options of :func:`factor_solve`'s fast path: pivots on the diagonal."""
 
 
 def factor_solve(Jm, R, permc_spec, ordering: FillOrdering | None = None):
@@ -526,14 +525,14 @@ def factor_solve(Jm, R, permc_spec, ordering: FillOrdering | None = None):
         q = None if ordering is None else ordering.order(Jm)
         if q is not None:
             try:
-                lu = _PermutedLU(spla.splu(Jm[q][:, q].tocsc(), permc_spec="NATURAL", **_DIAGONAL_PIVOTS), q)
+                lu = _PermutedLU(spla.splu(Jm[q][:, q].tocsc(), permc_spec="NATURAL", **DIAGONAL_PIVOTS), q)
                 dP = -lu.solve(R)
                 if np.all(np.isfinite(dP)):
                     return lu, dP
             except RuntimeError:
                 pass
         try:
-            lu = spla.splu(Jm, permc_spec=permc_spec, **_DIAGONAL_PIVOTS)
+            lu = spla.splu(Jm, permc_spec=permc_spec, **DIAGONAL_PIVOTS)
             dP = -lu.solve(R)
             if np.all(np.isfinite(dP)):
                 if ordering is not None:
