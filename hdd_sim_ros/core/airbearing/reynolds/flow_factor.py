@@ -54,6 +54,10 @@ _FK_PIECES = (
     (0.01, (-2.22919, 2.10673, 0.01653, -0.0000694)),
 )
 _FK_D_MIN = 0.01
+_FK_LOWS = np.array([low for low, _c in _FK_PIECES[::-1]])
+"""The pieces' lower bounds, ascending (:func:`fukui_kaneko_qp`'s search)."""
+_FK_TABLE = np.array([c for _low, c in _FK_PIECES[::-1]]).T
+"""(4, pieces) the coefficients (a, b, c, d) of each piece, in the order of :data:`_FK_LOWS`."""
 
 
 def inverse_knudsen(pressure_ratio, gap_m, mean_free_path_m):
@@ -93,19 +97,16 @@ def fukui_kaneko_qp(D):
     """Fukui-Kaneko Poiseuille flow-rate coefficient ``Q_p(D)`` and ``dQ_p/dD``.
 
     ``Q_p`` is the un-normalised coefficient (``Q_con = D/6``); see the module docstring
-    for the fitted form and its source.
+    for the fitted form and its source. Each D takes its piece's coefficients by a sorted
+    search of the piece bounds (one pass; a mask per piece was 2.5x slower on the 56k
+    faces of the femto's local mesh, where it runs at every residual).
     """
     D = np.asarray(D, dtype=float)
-    Dc = np.maximum(D, _FK_D_MIN)
-    qp = np.empty_like(Dc)
-    dqp = np.empty_like(Dc)
-    upper = np.inf
-    for d_low, (a, b, c, d) in _FK_PIECES:
-        m = (Dc >= d_low) & (Dc < upper)
-        x = Dc[m]
-        qp[m] = a * x + b + c / x + d / x**2
-        dqp[m] = a - c / x**2 - 2.0 * d / x**3
-        upper = d_low
+    x = np.maximum(D, _FK_D_MIN)
+    a, b, c, d = _FK_TABLE[:, np.searchsorted(_FK_LOWS, x, side="right") - 1]
+    ix = 1.0 / x
+    qp = a * x + b + (c + d * ix) * ix
+    dqp = a - (c + 2.0 * d * ix) * ix * ix
     low = D < _FK_D_MIN
     if np.any(low):
         qp[low], dqp[low] = _free_molecular_join(D[low])

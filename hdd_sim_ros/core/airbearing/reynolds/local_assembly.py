@@ -326,7 +326,6 @@ class _ExtPattern:
         rows = np.concatenate(rows + [k])
         cols = np.concatenate(cols + [k])
         keep = ~self.boundary[rows] | (np.arange(rows.size) >= nfe)
-        self.keep = keep
         rows, cols = rows[keep], cols[keep]
         # entries of S A_ext T: row owner[r], columns of T's row c
         own = ef.owner[rows]
@@ -340,7 +339,7 @@ class _ExtPattern:
         key = out_c.astype(np.int64) * n_u + out_r
         ukey, inv = _unique_inverse(key)
         self.n_u = n_u
-        self.src, self.wgt, self.inverse = src, wgt, inv
+        self.src, self.wgt, self.inverse = np.flatnonzero(keep)[src], wgt, inv   # into the full entries
         self.nnz = ukey.size
         self.indices = (ukey % n_u).astype(np.int32)
         self.indptr = np.searchsorted(ukey // n_u, np.arange(n_u + 1)).astype(np.int32)
@@ -354,7 +353,7 @@ class _ExtPattern:
         return data_full
 
     def reduced(self, data_full):
-        d = data_full[self.keep][self.src] * self.wgt
+        d = data_full[self.src] * self.wgt
         data = np.bincount(self.inverse, weights=d, minlength=self.nnz)
         return sp.csc_matrix((data, self.indices, self.indptr), shape=(self.n_u, self.n_u))
 

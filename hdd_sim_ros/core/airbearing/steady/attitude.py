@@ -73,7 +73,7 @@ from hdd_sim_ros.core.airbearing.reynolds.grid import (Grid, geometry_features, 
                                                       pressure_features, sample_gap)
 from hdd_sim_ros.core.airbearing.steady.balance import ForceBalance, LevelProblem, LevelResult
 from hdd_sim_ros.core.airbearing.steady.coupled_newton import (fly_coupled, limiter_stall_message, min_gap,
-                                                              pressure_weights, sensitivities)
+                                                              pressure_weights, sensitivities, total_derivative)
 from hdd_sim_ros.core.airbearing.reynolds.equation import ReynoldsSetup, face_coefficients, settled, solve_reynolds
 
 log = logging.getLogger(__name__)
@@ -172,9 +172,7 @@ def fly_attitude_newton(problem: LevelProblem, theta, P) -> LevelResult:
     def jacobian(th, sol):
         B, Dd = sensitivities(setup, bal, th, sol.P, nun,
                               face_coefficients(setup, *th, derivatives=True))
-        Jac = np.zeros((3, 3))
-        Jac[:, :nun] = Dd - pressure_weights(bal, sol.P, th) @ sol.lu.solve(B)
-        return Jac
+        return total_derivative(Dd, pressure_weights(bal, sol.P, th), sol.lu.solve(B))
 
     try:
         sol, coeffs, f = evaluate(theta, P)

@@ -142,13 +142,11 @@ class _Bordered:
         self.C = w[:nun] / scale[:nun, None]
         self.D = Dd[:nun] / scale[:nun, None]
         self.S = self.D - self.C @ self.X
-        self.total = Dd - w @ self.X   # (3, nun) d(F, M)/d theta here, unscaled (the stiffness)
+        self.total = total_derivative(Dd, w, self.X)   # d(F, M)/d theta here, unscaled (the stiffness)
 
     def stiffness(self):
         """(3, 3) d(F, M_pitch, M_roll)/d(fh, pitch, roll) at this linearisation's point."""
-        Jac = np.zeros((3, 3))
-        Jac[:, :self.total.shape[1]] = self.total
-        return Jac
+        return self.total.copy()
 
     def step(self, R, f, minus_y=None):
         """Newton (or chord) step (dP, dtheta[:nun]) for residuals R, f (scaled)."""
@@ -335,8 +333,16 @@ def _stiffness(setup, bal, theta, P, lu, nun):
     else:  # the LU is from too far away: factor A here
         X = factor_solve(A, np.zeros(A.shape[0]), "MMD_AT_PLUS_A", setup.pattern.ordering)[0].solve(B)
     log.debug("stiffness: %d refinement steps", k + 1)
+    return total_derivative(Dd, pressure_weights(bal, P, theta), X)
+
+
+def total_derivative(Dd, w, X):
+    """(3, 3) total derivative d(F, M_pitch, M_roll)/d(fh, pitch, roll) with the pressure
+    following the attitude: the direct part ``Dd`` (3, nun) less the pressure weights ``w``
+    (3, n) times dP/dtheta = -``X`` (n, nun); zero columns for the attitude components
+    held fixed (nun < 3)."""
     Jac = np.zeros((3, 3))
-    Jac[:, :nun] = Dd - pressure_weights(bal, P, theta) @ X
+    Jac[:, :X.shape[1]] = Dd - w @ X
     return Jac
 
 
