@@ -95,6 +95,26 @@ def test_fukui_kaneko_pieces_join_within_the_fit_accuracy(D_break):
     assert abs(hi / lo - 1) < 5e-3
 
 
+# Fukui & Kaneko (1990) fit, Q_p = a D + b + c / D + d / D^2 on [D_low, next D_low)
+# (as quoted in the module docstring of flow_factor)
+FK_PUBLISHED = ((5.0, np.inf, (1.0 / 6.0, 1.0162, 1.0653, -2.1354)),
+                (0.15, 5.0, (0.13852, 1.25087, 0.15653, -0.00969)),
+                (0.01, 0.15, (-2.22919, 2.10673, 0.01653, -0.0000694)))
+
+
+@pytest.mark.parametrize("lo, hi, coef", FK_PUBLISHED)
+def test_fukui_kaneko_takes_each_inverse_knudsen_number_s_own_piece(lo, hi, coef):
+    """Every D, its piece's lower bound included and the upper one excluded, gets that
+    piece's published coefficients (the fit of Fukui & Kaneko 1990): Q_p and dQ_p/dD within
+    1e-12 of the piece's polynomial."""
+    a, b, c, d = coef
+    top = min(hi, 50.0)
+    D = np.r_[lo, np.linspace(lo, top, 7)[1:-1], top * (1 - 1e-12) if np.isfinite(hi) else top]
+    qp, dqp = fukui_kaneko_qp(D)
+    np.testing.assert_allclose(qp, a * D + b + c / D + d / D**2, rtol=1e-12)
+    np.testing.assert_allclose(dqp, a - c / D**2 - 2 * d / D**3, rtol=1e-12, atol=1e-12 * np.abs(c / D**2).max())
+
+
 def test_fukui_kaneko_joins_the_free_molecular_limit_below_its_range():
     """Below D = 0.01 Q_p tends to the exact free-molecular limit (-ln D + 3/2 - 3 gamma/2)/sqrt(pi)
     of linearized-BGK plane Poiseuille flow (Cercignani 1988; rel. 1e-6 at D = 1e-9), joins the
