@@ -55,8 +55,8 @@ _FK_PIECES = (
 )
 _FK_D_MIN = 0.01
 _FK_LOWS = np.array([low for low, _c in _FK_PIECES[::-1]])
-"""The pieces' lower bounds, ascending (:func:`fukui_kaneko_qp`'s search)."""
-_FK_TABLE = np.array([c for _low, c in _FK_PIECES[::-1]]).T
+"""The pieces' lower bounds, ascending (:func:`fukui_kaneko_qp`'s piece count)."""
+_FK_TABLE = np.ascontiguousarray(np.array([c for _low, c in _FK_PIECES[::-1]]).T)
 """(4, pieces) the coefficients (a, b, c, d) of each piece, in the order of :data:`_FK_LOWS`."""
 
 
@@ -97,13 +97,16 @@ def fukui_kaneko_qp(D):
     """Fukui-Kaneko Poiseuille flow-rate coefficient ``Q_p(D)`` and ``dQ_p/dD``.
 
     ``Q_p`` is the un-normalised coefficient (``Q_con = D/6``); see the module docstring
-    for the fitted form and its source. Each D takes its piece's coefficients by a sorted
-    search of the piece bounds (one pass; a mask per piece was 2.5x slower on the 56k
-    faces of the femto's local mesh, where it runs at every residual).
+    for the fitted form and its source. Each D's piece is the count of piece bounds at or
+    below it, and its coefficients are taken from a table: a few passes over D. A mask and a
+    gather per piece were 2-5x slower on 2k-56k faces, and this runs at every residual.
     """
     D = np.asarray(D, dtype=float)
     x = np.maximum(D, _FK_D_MIN)
-    a, b, c, d = _FK_TABLE[:, np.searchsorted(_FK_LOWS, x, side="right") - 1]
+    k = np.zeros(x.shape, np.int8)
+    for low in _FK_LOWS[1:]:
+        k += x >= low
+    a, b, c, d = (np.take(row, k) for row in _FK_TABLE)
     ix = 1.0 / x
     qp = a * x + b + (c + d * ix) * ix
     dqp = a - (c + 2.0 * d * ix) * ix * ix
