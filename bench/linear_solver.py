@@ -43,10 +43,10 @@ import scipy.sparse.linalg as spla  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.equation import DIAGONAL_PIVOTS  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady import local_flight  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case, solver_settings  # noqa: E402
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
@@ -64,10 +64,7 @@ def final_jacobians(case, spec):
     print(f"flight: FH {r.fh_m * 1e9:.4f} nm, {r.local_mesh.nodes} unknowns, {r.wall_time_s:.2f} s")
     mesh, cond = r.local_mesh.mesh, case.conditions
     air = cond.air
-
-    def velocity(x, y):
-        return disk_velocity(x, y, length_m=mesh.length_m, width_m=mesh.width_m, radius_m=cond.radius_m,
-                             omega_rad_s=cond.omega_rad_s, skew_rad=cond.skew_rad)
+    velocity = local_flight._velocity(cond, mesh, None)   # the disk's, as the flight's
     out = []
     for scheme in ("tvd", "power_law"):
         st = LocalSetup.build(case.geometry, mesh, velocity, ambient_pa=air.ambient_pa,

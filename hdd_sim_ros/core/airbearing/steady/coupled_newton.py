@@ -310,8 +310,8 @@ def forcing(contraction):
     """Relative GMRES tolerance of the next Newton-Krylov step: Eisenstat and Walker's
     choice 2 (SIAM J. Sci. Comput. 17, 1996: eta = 0.9 (|F_k| / |F_k-1|)^2) with the ratio
     of successive steps (``contraction``) for the residual ratio, clipped to
-    [:data:`KRYLOV_RTOL`, :data:`KRYLOV_ETA_MAX`] (at most 0.1, where their safeguard
-    against a sudden drop never acts): loose far from the solution, where a tight solve
+    [:data:`KRYLOV_RTOL`, :data:`KRYLOV_ETA_MAX`] (the upper clip is kept <= 0.1, below
+    which their safeguard against a sudden drop never acts): loose far from the solution, where a tight solve
     buys nothing (femto, local 257 / 1: 43 GMRES iterations in 4 steps at 1e-4 throughout,
     25 with this, same FH), tight near it."""
     return float(min(KRYLOV_ETA_MAX, max(KRYLOV_RTOL, 0.9 * contraction ** 2)))
