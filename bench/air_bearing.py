@@ -3,6 +3,9 @@
 
     .venv/bin/python bench/air_bearing.py [--grids 65 129 193 257] [--tfc3-grids 65 129 193]
         [--repeat 3] [--scheme tvd|power_law] [--family adaptive|uniform|snapped] [--profile]
+    .venv/bin/python bench/air_bearing.py --scatter [femto_multidepth pico_island "tfc3 (CML)"]
+        [--local 257,1,0.1,pressure+geometry] [--scatter-ratios 0.25 0.5 1 2 4]
+        [--scatter-grids -32 -16 0 16 32] [--reference-fh-nm 10.5476]
 
 Designs: the shipped femto (``config/sliders/femto_multidepth.yaml``, loaded with
 ``fly.load_case`` and flown with ``fly.fly_case``) and the CML case ``config/cml_cases/tfc3``.
@@ -38,6 +41,13 @@ family's from ``--grids`` as before): on the femto the graded family is not in i
 asymptotic range at 129-193 (its pitch 119 urad against the uniform family's 124.2, its
 pitch moment at a fixed attitude moving toward the uniform family's, README). Nodes are
 the unknowns of the final system (cells and edge ghosts for the local mesh).
+
+``--scatter`` (how much a local-mesh result owes to its spec): one local spec per design
+(``--local``, default the first of :data:`LOCAL_SPECS`) flown with its ratio scaled by
+``--scatter-ratios`` and with the finest-level n moved by ``--scatter-grids``; FH, nodes and
+time of each, and the spread of FH. A spec whose FH moves by more than its error budget
+when the ratio or n changes a little is within 0.5 % by luck, not by convergence (README:
+the femto's pressure criterion at 257 / 1 spans -0.9 % .. +0.5 % over ratios 0.1 .. 0.005).
 
 BLAS runs single-threaded (``OPENBLAS_NUM_THREADS=1`` unless set): on the 2 shared cores
 the threaded level-1/2 calls of the coupled Newton's GMRES wait for a busy core (femto
@@ -216,6 +226,39 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
     return rows
 
 
+def _local_case(case, levels, ratio, criterion):
+    from hdd_sim_ros.core.airbearing.steady.fly import solver_settings
+    return dataclasses.replace(case, solver={**solver_settings(case), "grid": "local", "levels": int(levels),
+                                             "ratio": float(ratio), "criterion": criterion})
+
+
+def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None):
+    """FH of one local-mesh ``spec`` (n,levels,ratio,criterion) with its ratio scaled by each
+    of ``ratio_factors`` and its n moved by each of ``grid_offsets`` (one flight each), and
+    the spread of FH over them (module docstring)."""
+    n, levels, ratio, crit = spec.split(",")
+    n, ratio = int(n), float(ratio)
+    runs = sorted({(n, ratio * f) for f in ratio_factors} | {(n + dn, ratio) for dn in grid_offsets})
+    print(f"== {name}: scatter of local {spec} over ratio x {list(ratio_factors)} and n + {list(grid_offsets)}")
+    print(f"{'n':>5s} {'ratio':>8s} {'nodes':>7s} {'time s':>7s} {'FH nm':>9s} {'vs spec %':>9s}"
+          + ("" if reference_fh_m is None else f" {'error %':>8s}"))
+    rows = []
+    for nk, rk in runs:
+        if not 0 < rk < 1:
+            continue
+        r = fly_case(_local_case(case, levels, rk, crit), grid=(nk, nk), scheme="tvd")
+        rows.append((nk, rk, r))
+    base = next((r.fh_m for nk, rk, r in rows if nk == n and rk == ratio), rows[0][2].fh_m)
+    for nk, rk, r in rows:
+        extra = "" if reference_fh_m is None else f" {100 * (r.fh_m / reference_fh_m - 1):+8.3f}"
+        print(f"{nk:5d} {rk:8.4g} {r.local_mesh.nodes:7d} {r.wall_time_s:7.2f} {r.fh_m * 1e9:9.4f} "
+              f"{100 * (r.fh_m / base - 1):+9.3f}{extra}{'' if r.converged else '  (not converged)'}", flush=True)
+    fh = np.array([r.fh_m for _, _, r in rows])
+    print(f"FH spread over the {fh.size} variants: {1e9 * (fh.max() - fh.min()):.4f} nm "
+          f"({100 * (fh.max() - fh.min()) / base:.2f} % of the spec's {base * 1e9:.4f} nm)")
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--grids", type=int, nargs="*", default=[65, 129, 193, 257])
@@ -233,8 +276,26 @@ def main():
                     help="uniform grids whose Richardson FH is --compare's converged FH (none: graded --grids)")
     ap.add_argument("--local", nargs="+", default=None,
                     help="local-mesh specs n,levels,ratio,criterion for --compare (default per design)")
+    ap.add_argument("--scatter", nargs="*", default=None, choices=list(LOCAL_SPECS),
+                    help="FH of each named design's local spec over nearby ratios and n (module docstring; "
+                         "no name: the femto)")
+    ap.add_argument("--scatter-ratios", type=float, nargs="+", default=[0.25, 0.5, 1.0, 2.0, 4.0],
+                    help="factors on the spec's ratio for --scatter")
+    ap.add_argument("--scatter-grids", type=int, nargs="+", default=[-32, -16, 0, 16, 32],
+                    help="offsets of the finest-level n for --scatter")
+    ap.add_argument("--reference-fh-nm", type=float, default=None,
+                    help="converged FH for --scatter's error column (e.g. --compare's uniform Richardson value)")
     args = ap.parse_args()
     t = time.perf_counter()
+    if args.scatter is not None:
+        cases = {"femto_multidepth": lambda: load_case(slider=FEMTO), "tfc3 (CML)": lambda: load_case(cml_dir=TFC3),
+                 "pico_island": lambda: load_case(slider=ISLAND)}
+        ref = None if args.reference_fh_nm is None else args.reference_fh_nm * 1e-9
+        for name in args.scatter or ["femto_multidepth"]:
+            scatter(name, cases[name](), (args.local or LOCAL_SPECS[name])[0], args.scatter_ratios,
+                    args.scatter_grids, ref)
+        print(f"total {time.perf_counter() - t:.1f} s")
+        return
     if args.compare:
         for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),
                                   ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids),

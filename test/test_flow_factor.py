@@ -10,6 +10,7 @@ collisionless asymptote, the BGK viscous-slip coefficient and mesh convergence.
 """
 import functools
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -128,6 +129,20 @@ def test_fukui_kaneko_joins_the_free_molecular_limit_below_its_range():
     h = 1e-6 * D
     fd = (fukui_kaneko_qp(D + h)[0] - fukui_kaneko_qp(D - h)[0]) / (2 * h)
     assert dq == pytest.approx(fd, rel=1e-6)
+
+
+def test_fukui_kaneko_of_a_non_physical_d_is_nan_without_a_warning():
+    """A D <= 0 or NaN (a pressure driven to zero or below by a Newton trial, which the
+    solver rejects on the NaN) gives NaN Q_p and dQ_p/dD and no RuntimeWarning on the
+    user's console; the valid entries beside it are unchanged."""
+    D = np.array([-1.0, 0.0, np.nan, 1e-3, 0.5])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        qp, dqp = fukui_kaneko_qp(D)
+    assert np.all(np.isnan(qp[:3])) and np.all(np.isnan(dqp[:3]))
+    ref_qp, ref_dqp = fukui_kaneko_qp(D[3:])
+    np.testing.assert_array_equal(qp[3:], ref_qp)
+    np.testing.assert_array_equal(dqp[3:], ref_dqp)
 
 
 def test_models_are_vectorized_over_any_shape():

@@ -126,16 +126,18 @@ def _free_molecular_join(D):
     """Q_p below the fit's range: the exact free-molecular limit plus a correction
     ``delta0 (D/D0) (ln D / ln D0)^2`` that vanishes as D -> 0 and makes Q_p continuous at
     D0 = 0.01 (within 0.03 % of a linearized-BGK solution for 1e-4 <= D <= 3e-3,
-    test/test_flow_factor.py)."""
+    test/test_flow_factor.py). A D <= 0 (a pressure driven negative by a wild Newton trial,
+    which the solver then rejects) or D = 0 gives NaN, without a RuntimeWarning."""
     a, b, c, d = _FK_PIECES[-1][1]
     x0 = _FK_D_MIN
     q0 = a * x0 + b + c / x0 + d / x0**2
     ln0 = math.log(x0)
     delta0 = q0 - (-ln0 / SQRT_PI + FREE_MOLECULAR_CONSTANT)
-    lnD = np.log(D)
-    ratio = lnD / ln0
-    qp = -lnD / SQRT_PI + FREE_MOLECULAR_CONSTANT + delta0 * (D / x0) * ratio**2
-    dqp = -1.0 / (SQRT_PI * D) + delta0 / x0 * (ratio**2 + 2.0 * lnD / ln0**2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lnD = np.log(D)
+        ratio = lnD / ln0
+        qp = -lnD / SQRT_PI + FREE_MOLECULAR_CONSTANT + delta0 * (D / x0) * ratio**2
+        dqp = -1.0 / (SQRT_PI * D) + delta0 / x0 * (ratio**2 + 2.0 * lnD / ln0**2)
     return qp, dqp
 
 
