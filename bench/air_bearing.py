@@ -71,7 +71,7 @@ import numpy as np  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case, solver_settings  # noqa: E402
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
 ISLAND = ROOT / "bench" / "designs" / "pico_island.yaml"
@@ -172,10 +172,15 @@ def _timed(case, repeat, **options):
     return r, float(np.median(times))
 
 
+def _local_case(case, levels, ratio, criterion):
+    """``case`` on the local mesh with these settings over its own solver settings."""
+    return dataclasses.replace(case, solver={**solver_settings(case), "grid": "local", "levels": int(levels),
+                                             "ratio": float(ratio), "criterion": criterion})
+
+
 def compare(name, case, grids, repeat, specs, ref_grids=()):
     """Nodes, time and FH error of uniform, graded and local meshes against the uniform
     family's extrapolated FH from ``ref_grids`` (none: the graded family's from ``grids``)."""
-    from hdd_sim_ros.core.airbearing.steady.fly import solver_settings
     print(f"== {name}: uniform vs graded vs local, median of {repeat}")
     rows = []
     graded, uniform = [], {}
@@ -192,12 +197,9 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
             r, t = _timed(case, 1, tensor=True, grid=(n, n), scheme="tvd", grid_options=dict(FAMILIES["uniform"]))
             rows.append(("uniform", f"{n}x{n}", r, t))
             uniform[n] = r.fh_m
-    base = solver_settings(case)
     for spec in specs:
         n, levels, ratio, crit = spec.split(",")
-        local = dataclasses.replace(case, solver={**base, "grid": "local", "levels": int(levels),
-                                                  "ratio": float(ratio), "criterion": crit})
-        r, t = _timed(local, repeat, grid=(int(n), int(n)), scheme="tvd")
+        r, t = _timed(_local_case(case, levels, ratio, crit), repeat, grid=(int(n), int(n)), scheme="tvd")
         rows.append(("local", spec, r, t))
     ext, p = richardson(grids, graded)
     if ext is not None:
@@ -224,12 +226,6 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
         else:
             print(f"time to 0.5 % ({fam}): none of its meshes within 0.5 %")
     return rows
-
-
-def _local_case(case, levels, ratio, criterion):
-    from hdd_sim_ros.core.airbearing.steady.fly import solver_settings
-    return dataclasses.replace(case, solver={**solver_settings(case), "grid": "local", "levels": int(levels),
-                                             "ratio": float(ratio), "criterion": criterion})
 
 
 def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None):
