@@ -48,6 +48,7 @@ def test_zero_pattern_height_gives_the_smooth_dynamics_to_round_off():
     assert np.ptp(smooth[:, 0]) > 1e-11    # the tap moved the slider
 
 
+@pytest.mark.slow
 def test_a_zoned_disk_of_one_pattern_flies_as_that_pattern():
     """Two zones of the same pattern are the uniform pattern (1e-12): the zone lookup
     and the per-point coefficients change nothing."""
@@ -69,6 +70,7 @@ class _ConstantPattern:
         return self.gap(h)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("s", [1.0, 10.0], ids=lambda s: f"sigma={s:g}")
 def test_squeeze_film_over_a_pattern_matches_the_homogenized_closed_form(s):
     """A square plate vibrating over a uniform pattern (no sliding, continuum flow). The

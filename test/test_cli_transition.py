@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT, cli_env
 
 FEMTO = str(ROOT / "config/sliders/femto_multidepth.yaml")
@@ -14,6 +16,7 @@ def _transition(*args):
                           env=cli_env(), capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
 
 
+@pytest.mark.slow
 def test_transition_records_clearance_and_attitude_across_zones(tmp_path):
     """3 deg of islands (recess 0.75) then 2 deg smooth, 17 x 17, 30 steps of 1 us: the
     slider starts wholly on zone 0 (the data wedge is longer than the slider's 2.4 deg) and
@@ -37,6 +40,7 @@ def test_transition_records_clearance_and_attitude_across_zones(tmp_path):
     assert (tmp_path / "transition.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_bad_zones_are_named():
     for args, text in [(["--zones", "3:2/14/25", "0:smooth"], "disk_zones[1].wedge_deg: must be > 0"),
                        (["--zones", "300:2/14/25", "100"], "the zones would overlap"),

@@ -237,6 +237,7 @@ def test_positive_short_pulse_failure_is_a_head_slap(tmp_path):
     assert summary["net_force_n"]["min"] < 0
 
 
+@pytest.mark.slow
 def test_the_films_per_step_outputs_are_checked_for_completeness(tmp_path):
     """The film's attitude, force, clearance and force split are per-step topics from the
     steady flight (step 0) on: a coupled run has every one of them for every step, and one

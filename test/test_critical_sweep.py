@@ -190,6 +190,7 @@ def test_a_probe_that_errors_twice_abandons_its_point_with_the_log(client, tmp_p
     assert "error" in "\n".join(table_lines([summary]))
 
 
+@pytest.mark.slow
 def test_critical_plot_has_a_panel_per_sign(tmp_path):
     options = SearchOptions()
     points = []
@@ -285,6 +286,7 @@ def test_study_trends_are_judged_from_the_points():
     assert judged and all(holds for _, holds in judged), judged
 
 
+@pytest.mark.slow
 def test_a_second_sweep_in_a_busy_folder_is_refused(tmp_path):
     import fcntl
     out = tmp_path / "out"

@@ -189,6 +189,7 @@ def test_local_flight_balances_the_suspension_and_plots_its_mesh(tmp_path):
     assert all(p.stat().st_size > 0 for p in paths)
 
 
+@pytest.mark.slow
 def test_local_flight_takes_the_design_files_reynolds_tolerance(monkeypatch):
     """``solver.reynolds_tolerance`` reaches the local flight's final mesh (it was a
     TypeError from ``fly_case``), and the cold start on the coarser mesh keeps its own
@@ -304,6 +305,7 @@ def test_local_mesh_femto_fh_within_half_a_percent_of_the_converged(n, levels):
     assert abs(r.fh_m / FEMTO_CONVERGED_FH_M - 1) < 5e-3, r.fh_m
 
 
+@pytest.mark.slow
 def test_local_shear_and_pitch_moment_match_the_tensor_grid_at_a_fixed_attitude():
     """The ABS shear force's pressure-driven part -(1/2) int h dp/dx dA on the femto at a fixed
     attitude (the graded 129 x 129 flight's: 10.60 nm, 119.1 urad, -1.80 urad). Reference: the
