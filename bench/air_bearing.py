@@ -157,6 +157,9 @@ LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "513,2,0.02,pressure+
                "tfc3 (CML)": ["257,1,0.02,pressure+geometry", "513,2,0.02,pressure+geometry"],
                "pico_island": ["257,3,0.05,pressure", "513,4,0.05,pressure"]}
 """Default local-mesh settings of ``--compare`` per design."""
+DESIGNS = {"femto_multidepth": lambda: load_case(slider=FEMTO), "tfc3 (CML)": lambda: load_case(cml_dir=TFC3),
+           "pico_island": lambda: load_case(slider=ISLAND)}
+"""Each design's case, loaded on use."""
 
 
 def _nodes(r):
@@ -272,7 +275,7 @@ def main():
                     help="uniform grids whose Richardson FH is --compare's converged FH (none: graded --grids)")
     ap.add_argument("--local", nargs="+", default=None,
                     help="local-mesh specs n,levels,ratio,criterion for --compare (default per design)")
-    ap.add_argument("--scatter", nargs="*", default=None, choices=list(LOCAL_SPECS),
+    ap.add_argument("--scatter", nargs="*", default=None, choices=list(DESIGNS),
                     help="FH of each named design's local spec over nearby ratios and n (module docstring; "
                          "no name: the femto)")
     ap.add_argument("--scatter-ratios", type=float, nargs="+", default=[0.25, 0.5, 1.0, 2.0, 4.0],
@@ -284,27 +287,23 @@ def main():
     args = ap.parse_args()
     t = time.perf_counter()
     if args.scatter is not None:
-        cases = {"femto_multidepth": lambda: load_case(slider=FEMTO), "tfc3 (CML)": lambda: load_case(cml_dir=TFC3),
-                 "pico_island": lambda: load_case(slider=ISLAND)}
         ref = None if args.reference_fh_nm is None else args.reference_fh_nm * 1e-9
         for name in args.scatter or ["femto_multidepth"]:
-            scatter(name, cases[name](), (args.local or LOCAL_SPECS[name])[0], args.scatter_ratios,
+            scatter(name, DESIGNS[name](), (args.local or LOCAL_SPECS[name])[0], args.scatter_ratios,
                     args.scatter_grids, ref)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
     if args.compare:
-        for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),
-                                  ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids),
-                                  ("pico_island", load_case(slider=ISLAND), args.island_grids)):
+        for name, grids in (("femto_multidepth", args.grids), ("tfc3 (CML)", args.tfc3_grids),
+                            ("pico_island", args.island_grids)):
             if grids:
-                compare(name, case, grids, args.repeat, args.local or LOCAL_SPECS[name], args.ref_grids)
+                compare(name, DESIGNS[name](), grids, args.repeat, args.local or LOCAL_SPECS[name], args.ref_grids)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
-    for name, case, grids in (("femto_multidepth", load_case(slider=FEMTO), args.grids),
-                              ("tfc3 (CML)", load_case(cml_dir=TFC3), args.tfc3_grids)):
+    for name, grids in (("femto_multidepth", args.grids), ("tfc3 (CML)", args.tfc3_grids)):
         if not grids:
             continue
-        study(name, case, grids, args.repeat,
+        study(name, DESIGNS[name](), grids, args.repeat,
               {"scheme": args.scheme, "grid_options": dict(FAMILIES[args.family])})
     print(f"total {time.perf_counter() - t:.1f} s")
     if args.profile:

@@ -55,7 +55,7 @@ from hdd_sim_ros.core.airbearing.reynolds.face_integrals import rail_segments  #
 from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.local_mesh import Locator, refine  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import load_case  # noqa: E402
-from hdd_sim_ros.core.airbearing.steady.local_flight import _velocity, base_mesh  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.local_flight import LocalForceBalance, base_mesh, velocity_field  # noqa: E402
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
 
@@ -100,13 +100,14 @@ def cells_on(mesh, segments) -> np.ndarray:
 def pressure_load(case, mesh, theta, scheme) -> float:
     """The pressure load (N) of the Reynolds solve at ``theta`` on ``mesh``."""
     c = case.conditions
-    st = LocalSetup.build(case.geometry, mesh, _velocity(c, mesh, None), ambient_pa=c.air.ambient_pa,
+    vel = velocity_field(c, mesh)
+    st = LocalSetup.build(case.geometry, mesh, vel, ambient_pa=c.air.ambient_pa,
                           mean_free_path_m=c.air.mean_free_path_m, viscosity_pa_s=c.air.viscosity_pa_s,
                           slip=c.slip, h_ref_m=float(theta[0]), scheme=scheme)
     sol = solve_reynolds(st, face_coefficients(st, *theta), None, tol=1e-10)
     if not sol.converged:
         raise RuntimeError(f"Reynolds solve did not converge on {mesh.n} cells")
-    return float(np.sum((sol.P[:mesh.n] - 1.0) * mesh.area_m2())) * c.air.ambient_pa
+    return float(LocalForceBalance(st, c, case.geometry, None, False, vel).loads(sol.P, theta)[0])
 
 
 def band_sequence(case, mesh, theta, levels, scheme) -> BandSequence:

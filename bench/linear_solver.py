@@ -64,7 +64,7 @@ def final_jacobians(case, spec):
     print(f"flight: FH {r.fh_m * 1e9:.4f} nm, {r.local_mesh.nodes} unknowns, {r.wall_time_s:.2f} s")
     mesh, cond = r.local_mesh.mesh, case.conditions
     air = cond.air
-    velocity = local_flight._velocity(cond, mesh, None)   # the disk's, as the flight's
+    velocity = local_flight.velocity_field(cond, mesh)   # the disk's, as the flight's
     out = []
     for scheme in ("tvd", "power_law"):
         st = LocalSetup.build(case.geometry, mesh, velocity, ambient_pa=air.ambient_pa,

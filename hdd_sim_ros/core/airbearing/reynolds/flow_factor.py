@@ -126,8 +126,8 @@ def _free_molecular_join(D):
     """Q_p below the fit's range: the exact free-molecular limit plus a correction
     ``delta0 (D/D0) (ln D / ln D0)^2`` that vanishes as D -> 0 and makes Q_p continuous at
     D0 = 0.01 (within 0.03 % of a linearized-BGK solution for 1e-4 <= D <= 3e-3,
-    test/test_flow_factor.py). A D <= 0 (a pressure driven negative by a wild Newton trial,
-    which the solver then rejects) or D = 0 gives NaN, without a RuntimeWarning."""
+    test/test_flow_factor.py). A D <= 0 (a pressure driven to zero or below by a wild Newton
+    trial, which the solver then rejects) gives NaN, without a RuntimeWarning."""
     a, b, c, d = _FK_PIECES[-1][1]
     x0 = _FK_D_MIN
     q0 = a * x0 + b + c / x0 + d / x0**2

@@ -252,7 +252,9 @@ def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
     return uniform_mesh(L, W, nx0, ny0, x, y)
 
 
-def _velocity(conditions, mesh, velocity):
+def velocity_field(conditions, mesh, velocity=None):
+    """``velocity`` if given, else the disk's surface velocity ``(x_m, y_m) -> (U, V)`` (m/s)
+    over ``mesh``'s slider at ``conditions`` (what a local flight's setup and balance use)."""
     if velocity is not None:
         return velocity
 
@@ -340,7 +342,7 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
     theta = np.array([15e-9, 100e-6, 0.0] if initial is None else [float(v) for v in initial])
     nx0, ny0 = options.base_cells(*grid)
     mesh = base_mesh(geometry, nx0, ny0)
-    vel = _velocity(conditions, mesh, velocity)
+    vel = velocity_field(conditions, mesh, velocity)
     air = conditions.air
     h_ref = float(theta[0])
     iters, level, setup, problem = 0, None, None, None
@@ -412,4 +414,4 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
         local_mesh=LocalMeshField(mesh, P[:mesh.n] * pa))
 
 
-__all__ = ["base_mesh", "LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
+__all__ = ["base_mesh", "velocity_field", "LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
