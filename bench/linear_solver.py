@@ -26,6 +26,18 @@ but 18 GMRES iterations (0.10 s) per solve; pyamg SA set-up 0.15 s and 32 iterat
 (0.13 s); AIR set-up 0.36 s and 18 iterations (0.09 s). A Newton step's few solves at
 4.4 ms each keep the sparse LU: every multigrid candidate costs about one LU to set up and
 20-30 LU solves per solve.
+
+Sparse direct solvers outside scipy (measured only, if installed: ``core/`` is numpy/scipy
+only, DESIGN.md): MKL Pardiso (``pip install pypardiso==0.4.7 mkl==2026.2.2``, 230 MB,
+Intel's licence) and UMFPACK (``pip install cvxopt==1.3.3``, GPL). Measured 2026-12-25 on
+the femto's system (medians of 8, interleaved): SuperLU 130 ms per LU with the kept ordering
+(136 ms with MMD) and 4.3 ms per solve; Pardiso 138 ms for analysis and factorization and
+50 ms for a refactorization on its kept analysis, 4.5 ms per solve with its iterative
+refinement off (``iparm(8) = 0``; pypardiso's default of two steps makes it 9.6 ms);
+UMFPACK 81 ms numeric (21 ms symbolic, once) and 12 ms per solve. A flight's final mesh
+needs one new pattern's LU, one refactorization and ~45 solves: ~0.46 s with SuperLU, ~0.39
+s with Pardiso at best (the refactorization), ~0.7 s with UMFPACK. So no direct solver on
+PyPI buys more than ~0.1 s of the femto's ~1 s.
 """
 import os
 
@@ -115,15 +127,82 @@ def candidates(J, Jc):
     out = {"SuperLU MMD(A^T+A)": direct(dict(permc_spec="MMD_AT_PLUS_A", **DIAGONAL_PIVOTS)),
            "SuperLU COLAMD": direct(dict(permc_spec="COLAMD")),
            "GMRES + power-law LU": preconditioned(compact)}
+    for group in (_pyamg_candidates, _other_direct_candidates):
+        out.update(group(J, preconditioned))
+    return out
+
+
+def _pyamg_candidates(J, preconditioned):
     try:
         import pyamg
     except ImportError:
         print("pyamg not installed: its rows are skipped (pip install pyamg==5.4.1 to measure them)")
-        return out
+        return {}
     Jr = J.tocsr()
-    out["pyamg SA + GMRES"] = preconditioned(
-        lambda: pyamg.smoothed_aggregation_solver(Jr, symmetry="nonsymmetric", max_coarse=500).aspreconditioner())
-    out["pyamg AIR + GMRES"] = preconditioned(lambda: pyamg.air_solver(Jr, max_coarse=500).aspreconditioner())
+    return {"pyamg SA + GMRES": preconditioned(
+                lambda: pyamg.smoothed_aggregation_solver(Jr, symmetry="nonsymmetric", max_coarse=500).aspreconditioner()),
+            "pyamg AIR + GMRES": preconditioned(lambda: pyamg.air_solver(Jr, max_coarse=500).aspreconditioner())}
+
+
+def _other_direct_candidates(J, _preconditioned):
+    """Sparse direct solvers outside scipy, measured only: ``core/`` is numpy/scipy only
+    (DESIGN.md), so none of them can replace SuperLU there."""
+    out = {}
+    Jr = J.tocsr()
+    Jr.sort_indices()
+
+    def checked(solve):
+        return lambda b: (1, bool(np.linalg.norm(J @ solve(b) - b) <= RTOL * np.linalg.norm(b)))
+
+    try:
+        import pypardiso
+    except ImportError:
+        print("pypardiso not installed: its row is skipped (pip install pypardiso==0.4.7 mkl==2026.2.2)")
+    else:
+        def pardiso_solver():
+            s = pypardiso.PyPardisoSolver(mtype=11)
+            s.set_iparm(8, 0)   # no iterative refinement unless pivots were perturbed
+            return s
+
+        def solve_with(s):
+            def solve(b):
+                s.set_phase(33)
+                return s._call_pardiso(Jr, np.asarray(b, float))
+            return solve
+
+        def pardiso():   # analysis and factorization: a new pattern's first LU
+            s = pardiso_solver()
+            s.factorize(Jr)
+            return checked(solve_with(s))
+
+        kept = pardiso_solver()
+        kept.factorize(Jr)
+
+        def refactor():   # the numeric factorization on the kept analysis
+            kept.set_phase(22)
+            kept._call_pardiso(Jr, np.zeros(Jr.shape[0]))
+            return checked(solve_with(kept))
+        out["Pardiso (pypardiso)"] = pardiso
+        out["Pardiso refactorization"] = refactor
+    try:
+        import cvxopt
+        import cvxopt.umfpack as umfpack
+    except ImportError:
+        print("cvxopt not installed: the UMFPACK row is skipped (pip install cvxopt==1.3.3)")
+    else:
+        coo = J.tocoo()
+        A = cvxopt.spmatrix(coo.data.tolist(), coo.row.tolist(), coo.col.tolist(), J.shape)
+        symbolic = umfpack.symbolic(A)   # once per pattern (as FillOrdering keeps SuperLU's)
+
+        def umf():
+            numeric = umfpack.numeric(A, symbolic)
+
+            def solve(b):
+                x = cvxopt.matrix(b)
+                umfpack.solve(A, numeric, x)
+                return np.array(x).ravel()
+            return checked(solve)
+        out["UMFPACK numeric (cvxopt)"] = umf
     return out
 
 
