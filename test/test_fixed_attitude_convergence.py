@@ -7,7 +7,8 @@ across the width; cheap enough for n up to 8193):
 1. with every rail edge grid-aligned (the femto's chamfered corners and slanted step
    edges squared off), the uniform family and a graded family (the femto's pressure
    features, one fixed mapping) both converge at order ~2 and their Richardson limits of
-   the load agree to < 1e-6 relative;
+   the load agree to < 1e-6 relative, with the limited ("tvd") and the unlimited ("fromm")
+   second-order convection alike;
 2. on the shipped femto, whose oblique edges every tensor grid cuts at n-dependent points,
    both families converge at order ~1 (the classic non-grid-aligned interface: the face
    conductances of a cut cell are first-order accurate), again to one limit.
@@ -60,11 +61,11 @@ def _aligned_femto(tmp_path):
     return load_slider(path)
 
 
-def _loads(case, family, ns):
+def _loads(case, family, ns, scheme="tvd"):
     out = []
     for n in ns:
         g = make_grid(case.geometry, n, 1, features_x=FAMILIES[family])
-        st = build_setup(case.geometry, case.conditions, g, THETA[0], scheme="tvd")
+        st = build_setup(case.geometry, case.conditions, g, THETA[0], scheme=scheme)
         sol = solve_reynolds(st, face_coefficients(st, *THETA), None, tol=1e-11)
         assert sol.converged
         bal = ForceBalance(st, case.conditions, case.geometry, None, False, None)
@@ -83,11 +84,12 @@ def _order_and_limit(values):
 @pytest.mark.slow
 def test_grid_aligned_femto_converges_at_second_order_to_one_limit(tmp_path):
     case = _aligned_femto(tmp_path)
-    res = {f: _order_and_limit(_loads(case, f, (1025, 2049, 4097))) for f in FAMILIES}
-    for f, (p, _) in res.items():
-        assert 1.6 < p < 2.5, (f, res)
+    res = {(f, s): _order_and_limit(_loads(case, f, (1025, 2049, 4097), s)) for f in FAMILIES
+           for s in ("tvd", "fromm")}
+    for key, (p, _) in res.items():
+        assert 1.6 < p < 2.5, (key, res)
     lim = [v for _, v in res.values()]
-    assert abs(lim[0] / lim[1] - 1.0) < 1e-6, res
+    assert max(lim) / min(lim) - 1.0 < 1e-6, res
 
 
 @pytest.mark.slow
@@ -98,3 +100,35 @@ def test_oblique_edge_femto_converges_at_first_order_to_one_limit():
         assert 0.8 < p < 1.2, (f, res)
     lim = [v for _, v in res.values()]
     assert abs(lim[0] / lim[1] - 1.0) < 5e-6, res
+
+
+@pytest.mark.slow
+def test_unlimited_convection_removes_the_limiter_error_on_the_local_mesh(tmp_path):
+    """The 2-D film on the local mesh (uniform cells, grid-aligned femto): van Albada's
+    limiter clips the slope at every pressure maximum along the flow (first-order upwind
+    there; a TVD scheme is at most first order at smooth extrema, Osher & Chakravarthy,
+    SIAM J. Numer. Anal. 21, 1984). Measured 2026-12-25 at THETA on 64 / 128 / 256 / 512 cells per side: tvd 20.834 / 21.773 / 22.262
+    / 22.466 mN (7.7 / 3.6 / 1.4 / 0.5 % below fromm's 512-cell load), fromm 22.532 / 22.531
+    / 22.568 / 22.579 mN. The unlimited mean slope (Fromm 1968, the kappa = 0 scheme) is
+    second order there: its 128- and 256-cell loads agree within 0.5 %
+    and lie above the limited ones, whose step is 1.5-3.5 %."""
+    from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup
+    from hdd_sim_ros.core.airbearing.steady.local_flight import LocalForceBalance, base_mesh, velocity_field
+
+    case = _aligned_femto(tmp_path)
+    c = case.conditions
+    loads = {}
+    for scheme in ("tvd", "fromm"):
+        for n in (128, 256):
+            mesh = base_mesh(case.geometry, n, n)
+            vel = velocity_field(c, mesh)
+            st = LocalSetup.build(case.geometry, mesh, vel, ambient_pa=c.air.ambient_pa,
+                                  mean_free_path_m=c.air.mean_free_path_m, viscosity_pa_s=c.air.viscosity_pa_s,
+                                  slip=c.slip, h_ref_m=THETA[0], scheme=scheme)
+            sol = solve_reynolds(st, face_coefficients(st, *THETA), None, tol=1e-10)
+            assert sol.converged
+            bal = LocalForceBalance(st, c, case.geometry, None, False, vel)
+            loads[scheme, n] = float(bal.loads(sol.P, np.asarray(THETA))[0])
+    assert abs(loads["fromm", 256] / loads["fromm", 128] - 1.0) < 5e-3, loads
+    assert 0.015 < loads["tvd", 256] / loads["tvd", 128] - 1.0 < 0.035, loads
+    assert loads["fromm", 256] > loads["tvd", 256], loads

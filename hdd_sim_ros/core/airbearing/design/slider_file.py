@@ -105,7 +105,7 @@ TENSOR_PRESET = "graded"
 """What a preset's local mesh becomes for a case the local mesh does not model (fly.py)."""
 LOCAL_MESH_KEYS = ("criterion", "ratio", "levels")
 """Solver keys of the local mesh alone (``grid: local``)."""
-SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "exponential"), "grid": ("uniform", "adaptive", "local"),
+SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "fromm", "exponential"), "grid": ("uniform", "adaptive", "local"),
                   "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry", "pressure+geometry")}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
 

@@ -49,6 +49,16 @@ Jacobian has the 9-point stencil (the node upstream of each face), ~2-3x the LU 
 the 5-point one; the y faces keep the 5-point coupling when |V| is small
 (:data:`WIDE_Y_RATIO`). Default stays "power_law" (other callers' numbers); the
 attitude solver exposes ``scheme=``.
+``ReynoldsSetup(scheme="fromm")``: the same flux with the mean slope sigma = (s1 + s2)/2
+unlimited (Fromm 1968, the kappa = 0 upwind-biased scheme; linear in P, so no limiter
+kinks in Newton). The limiter clips the slope at every pressure maximum along the flow, a
+first-order error there (a TVD scheme is at most first order at smooth extrema, Osher and
+Chakravarthy 1984): on the local mesh's uniform cells at a fixed attitude it leaves the
+grid-aligned femto's load 3.6 / 1.4 / 0.5 % low on 128 / 256 / 512 cells per side, where
+"fromm" is within 0.2 % from 128 on (test_fixed_attitude_convergence.py). On designs with
+oblique edges that limiter error had been cancelling the cut cells' first-order positive
+one (README, "How much of the local mesh's -0.18 %"), so "fromm" alone flies those higher;
+not yet a preset.
 Ambient pressure (P = 1) on all four edges (on the two x ends when ny = 1).
 
 Solver: Newton's method with the exact Jacobian of these fluxes (the power-law weight
@@ -80,7 +90,10 @@ from hdd_sim_ros.core.airbearing.reynolds.flow_factor import flow_factor
 from hdd_sim_ros.core.airbearing.reynolds.grid import GapSampling
 
 SQRT_PI = math.sqrt(math.pi)
-SCHEMES = ("exponential", "power_law", "tvd")
+SCHEMES = ("exponential", "power_law", "tvd", "fromm")
+UPWIND_BIASED = ("tvd", "fromm")
+"""Schemes with the second-order upwind-biased convection of :func:`tvd_face_value` (the
+node upstream of each face in the stencil): "tvd" van Albada-limited, "fromm" unlimited."""
 WIDE_Y_RATIO = 0.1
 """Scheme "tvd": the y faces get the limited second-order convection only if max|V| >
 WIDE_Y_RATIO max|U| (else first-order upwind in y: an O(h |V|/|U|) error, and 3x less
@@ -126,14 +139,14 @@ class ReynoldsSetup:
         flow_factor(self.slip)  # validates the name
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme: {self.scheme!r} unknown; valid: {', '.join(SCHEMES)}")
-        tvd = self.scheme == "tvd"
+        tvd = self.scheme in UPWIND_BIASED
         # the upstream-node entries only where the disk moves along the faces (V = 0
         # without skew: y faces keep the 5-point coupling, no extra LU fill)
         vmax = np.abs(self.v_yface_m_s).max(initial=0.0)
         wide_y = tvd and bool(vmax > WIDE_Y_RATIO * np.abs(self.u_xface_m_s).max(initial=0.0))
         if self.pattern is None or self.pattern.wide != tvd or self.pattern.wide_y != wide_y:
             object.__setattr__(self, "pattern", _Pattern(g.nx, g.ny, wide=tvd, wide_y=wide_y))
-        if self.scheme == "tvd":
+        if tvd:
             object.__setattr__(self, "_lengths", _face_lengths(self.pattern, g))
 
     @property
@@ -287,7 +300,8 @@ def tvd_face_value(setup, F, P, derivatives=True):
     second order where P is smooth, first-order upwind at a pressure step (s1 s2 <= 0 or
     very different slopes), no new extrema. ``setup._lengths`` is (l2, l_a, l_b), or with
     (d_a, d_b) the distances from a and b to the face when it is not midway (the local
-    mesh's sub-faces and edge faces): then P_f = P_up + sigma d_up.
+    mesh's sub-faces and edge faces): then P_f = P_up + sigma d_up. Scheme "fromm": sigma =
+    (s1 + s2)/2 unlimited (module docstring).
     """
     pat = setup.pattern
     l2, la, lb = setup._lengths[:3]
@@ -301,16 +315,22 @@ def tvd_face_value(setup, F, P, derivatives=True):
     Pu = P[up]
     s1 = np.where(has, (Pu - P[far]) / l1s, 0.0)
     s2 = (P[down] - Pu) / l2
-    u = s1 * s2
-    w = 1.0 / (s1 * s1 + s2 * s2 + TVD_EPS)
-    act = u > 0
-    sig = np.where(act, u * (s1 + s2) * w, 0.0)
     half = 0.5 * l2 if len(setup._lengths) == 3 else np.where(pos, setup._lengths[3], setup._lengths[4])
-    Pf = Pu + half * sig
-    if not derivatives:
-        return Pf, None
-    ds1 = np.where(act, (s2 * s2 + 2.0 * u - 2.0 * s1 * sig) * w, 0.0)
-    ds2 = np.where(act, (s1 * s1 + 2.0 * u - 2.0 * s2 * sig) * w, 0.0)
+    if setup.scheme == "fromm":   # the mean slope, unlimited (linear in P)
+        ds1 = ds2 = np.where(has, 0.5, 0.0)
+        Pf = Pu + half * (ds1 * (s1 + s2))
+        if not derivatives:
+            return Pf, None
+    else:
+        u = s1 * s2
+        w = 1.0 / (s1 * s1 + s2 * s2 + TVD_EPS)
+        act = u > 0
+        sig = np.where(act, u * (s1 + s2) * w, 0.0)
+        Pf = Pu + half * sig
+        if not derivatives:
+            return Pf, None
+        ds1 = np.where(act, (s2 * s2 + 2.0 * u - 2.0 * s1 * sig) * w, 0.0)
+        ds2 = np.where(act, (s1 * s1 + 2.0 * u - 2.0 * s2 * sig) * w, 0.0)
     d_far = -half * ds1 / l1s
     d_down = (half / l2) * ds2
     d_up = 1.0 - d_far - d_down
@@ -336,7 +356,7 @@ def residual_theta_derivative(setup: ReynoldsSetup, coeffs: FaceCoefficients, P)
     dF, dG, dkd = coeffs.dtheta
     Pa, Pb = P[pat.a], P[pat.b]
     F, G = coeffs.F, coeffs.G
-    if setup.compressible and setup.scheme == "tvd":
+    if setup.compressible and setup.scheme in UPWIND_BIASED:
         Pm = 0.5 * (Pa + Pb)
         q, dq = flow_factor(setup.slip)(coeffs.kd * Pm)
         Pf, _d = tvd_face_value(setup, F, P, derivatives=False)
@@ -425,7 +445,7 @@ def residual_and_jacobian(setup: ReynoldsSetup, coeffs: FaceCoefficients, P,
             dJb = -be + cross
         else:
             dJa = dJb = None
-    elif setup.compressible and setup.scheme == "tvd":
+    elif setup.compressible and setup.scheme in UPWIND_BIASED:
         # central diffusion D (P_a - P_b) + limited upwind convection F P_f
         Pm = 0.5 * (Pa + Pb)
         q, dq = flow_factor(setup.slip)(coeffs.kd * Pm)
@@ -466,7 +486,7 @@ def residual_and_jacobian(setup: ReynoldsSetup, coeffs: FaceCoefficients, P,
     if not jacobian:
         return R, None
     if pat.wide:
-        if not (setup.compressible and setup.scheme == "tvd"):
+        if not (setup.compressible and setup.scheme in UPWIND_BIASED):
             dJaa = dJbb = np.zeros_like(dJa)
         data = np.r_[dJa, dJb, -dJa, -dJb, dJaa, dJbb, -dJaa, -dJbb, diag]
     else:
@@ -624,5 +644,5 @@ def solve_reynolds(setup: ReynoldsSetup, coeffs: FaceCoefficients, P0=None, *,
 
 __all__ = ["ReynoldsSetup", "FaceCoefficients", "FillOrdering", "Storage", "ReynoldsSolution",
            "face_coefficients", "residual_and_jacobian", "residual_theta_derivative",
-           "solve_reynolds", "squeeze_storage", "tvd_face_value", "SCHEMES", "LIMITER_STALL", "settled",
+           "solve_reynolds", "squeeze_storage", "tvd_face_value", "SCHEMES", "UPWIND_BIASED", "LIMITER_STALL", "settled",
            "power_law"]

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from hdd_sim_ros.core.airbearing.reynolds.equation import (FillOrdering, read_only, residual_and_jacobian,
+from hdd_sim_ros.core.airbearing.reynolds.equation import (UPWIND_BIASED, FillOrdering, read_only, residual_and_jacobian,
                                                          residual_theta_derivative)
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import TOUCHING, FaceCoefficients
 from hdd_sim_ros.core.airbearing.reynolds.face_integrals import build_face_quadrature
@@ -452,7 +452,7 @@ class LocalSetup:
             raise ValueError(f"h_ref_m: must be > 0, got {self.h_ref_m!r}")
         ef, mesh = self.faces, self.mesh
         n_u = ef.T.shape[1]
-        tvd = self.scheme == "tvd"
+        tvd = self.scheme in UPWIND_BIASED
         xdir = ef.axis == 0
         umax = np.abs(self.u_face_m_s[xdir]).max(initial=0.0)
         vmax = np.abs(self.u_face_m_s[~xdir]).max(initial=0.0)
