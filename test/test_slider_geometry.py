@@ -249,3 +249,18 @@ def test_shear_moment_is_on_unless_the_design_says_off():
     off = load_slider(SLIDERS / "pico_taper_flat.yaml", {"operating.shear_moment": "false"})
     assert on.conditions.shear_moment is True and off.conditions.shear_moment is False
     assert case_to_dict(off)["operating"]["shear_moment"] is False
+
+
+def test_solver_scheme_fromm_reaches_the_flight():
+    """solver.scheme: fromm is validated and flown with (the unlimited flux changes the femto's
+    load where the limiter clips: a different attitude on the same grid)."""
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+
+    fh = {}
+    for scheme in ("tvd", "fromm"):
+        raw = _edit(("solver", "scheme"), scheme)
+        raw["solver"].update(nx=33, ny=33, grid="uniform")
+        r = fly_case(case_from_dict(raw))
+        assert r.converged, r.message
+        fh[scheme] = r.fh_m
+    assert abs(fh["fromm"] / fh["tvd"] - 1.0) > 1e-3, fh

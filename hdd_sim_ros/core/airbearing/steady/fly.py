@@ -35,7 +35,7 @@ def fly_case(case, tensor: bool = False, **options):
     ``initial_pitch_rad``, ``initial_roll_rad`` (starting attitude),
     ``equilibrium_tolerance`` (relative force/moment balance), ``reynolds_tolerance`` (final
     pressure update of each Reynolds solve), ``scheme`` (face flux:
-    ``power_law``, ``tvd``, ``exponential``) and ``grid`` (``uniform``, or ``adaptive``: nested
+    ``power_law``, ``tvd``, ``fromm``, ``exponential``) and ``grid`` (``uniform``, or ``adaptive``: nested
     grids graded toward the pad edges found by the pressure criterion of a coarse flight;
     use n - 1 = 64 k nodes, e.g. 193; or ``local``: the local adaptive mesh of
     :mod:`.local_flight` with ``criterion``, ``ratio``, ``levels``, nx x ny then the uniform
