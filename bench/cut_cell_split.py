@@ -31,6 +31,16 @@ Measured (femto at 10.55 nm / 124 urad / -1.5 urad, the fixed attitude of
 So refining where the oblique edges cut (the geometry criterion, or a narrow refined patch
 such as the pressure criterion's at a low ratio) removes the positive part and exposes the
 negative one: a mesh's accuracy on such a design rests on where its levels fall.
+
+With ``--scheme fromm`` (the tvd flux unlimited: the negative part is mostly the limiter's
+clipping at the pressure maxima, README) and ``--band-levels 4``, measured 2026-12-25: the
+uniform meshes give 15.313 / 14.982 mN on 128 / 256 (+4.0 / +1.8 %: the cut cells' error
+alone), the band's steps halve (-0.346 / -0.198 / -0.098 / -0.049 mN on 128), and the
+band limits are 14.573 / 14.649 mN, so what is left is -1.0 / -0.5 %, first order too.
+On the femto with its oblique edges squared off, a band of 1-3 levels along its
+grid-aligned edges moves fromm's 128-cell load by +0.39 / +0.06 / -0.13 % (14.995 / 15.053
+/ 15.004 / 14.975 mN; uniform 256 / 512: 15.009 / 15.009): the level boundaries along the
+steps carry an error of that size, the likely source of that remainder.
 """
 import os
 
