@@ -2,7 +2,7 @@
 """Benchmark: grid convergence and time-to-accuracy of the steady flying attitude.
 
     .venv/bin/python bench/air_bearing.py [--grids 65 129 193 257] [--tfc3-grids 65 129 193]
-        [--repeat 3] [--scheme tvd|power_law] [--family adaptive|uniform|snapped] [--profile]
+        [--repeat 3] [--scheme tvd|fromm|power_law|exponential] [--family adaptive|uniform|snapped] [--profile]
     .venv/bin/python bench/air_bearing.py --scatter [femto_multidepth pico_island "tfc3 (CML)"]
         [--local 257,1,0.1,pressure+geometry] [--scatter-ratios 0.25 0.5 1 2 4]
         [--scatter-grids -32 -16 0 16 32] [--reference-fh-nm 10.5476]
@@ -48,6 +48,9 @@ the unknowns of the final system (cells and edge ghosts for the local mesh).
 time of each, and the spread of FH. A spec whose FH moves by more than its error budget
 when the ratio or n changes a little is within 0.5 % by luck, not by convergence (README:
 the femto's pressure criterion at 257 / 1 spans -0.9 % .. +0.5 % over ratios 0.1 .. 0.005).
+``--scheme`` also sets the local rows' flux: with ``fromm`` (unlimited) the femto's 257 / 1
+spreads by 1.69 % over the same variants (10.716-10.898 nm; tvd 1.6 %), so that scatter is
+the oblique cut cells' and not the limiter's (README).
 
 BLAS runs single-threaded (``OPENBLAS_NUM_THREADS=1`` unless set): on the 2 shared cores
 the threaded level-1/2 calls of the coupled Newton's GMRES wait for a busy core (femto
@@ -71,6 +74,7 @@ import numpy as np  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from hdd_sim_ros.core.airbearing.reynolds.equation import SCHEMES  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case, solver_settings  # noqa: E402
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
@@ -181,9 +185,10 @@ def _local_case(case, levels, ratio, criterion):
                                              "ratio": float(ratio), "criterion": criterion})
 
 
-def compare(name, case, grids, repeat, specs, ref_grids=()):
-    """Nodes, time and FH error of uniform, graded and local meshes against the uniform
-    family's extrapolated FH from ``ref_grids`` (none: the graded family's from ``grids``)."""
+def compare(name, case, grids, repeat, specs, ref_grids=(), local_scheme="tvd"):
+    """Nodes, time and FH error of uniform, graded and local meshes (``local_scheme``) against
+    the uniform family's extrapolated FH from ``ref_grids`` (none: the graded family's from
+    ``grids``; both families tvd)."""
     print(f"== {name}: uniform vs graded vs local, median of {repeat}")
     rows = []
     graded, uniform = [], {}
@@ -202,8 +207,8 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
             uniform[n] = r.fh_m
     for spec in specs:
         n, levels, ratio, crit = spec.split(",")
-        r, t = _timed(_local_case(case, levels, ratio, crit), repeat, grid=(int(n), int(n)), scheme="tvd")
-        rows.append(("local", spec, r, t))
+        r, t = _timed(_local_case(case, levels, ratio, crit), repeat, grid=(int(n), int(n)), scheme=local_scheme)
+        rows.append(("local", f"{spec}{'' if local_scheme == 'tvd' else ',' + local_scheme}", r, t))
     ext, p = richardson(grids, graded)
     if ext is not None:
         print(f"graded family's Richardson FH {ext * 1e9:.4f} nm (order {p:.2f}, grids {grids})")
@@ -231,7 +236,7 @@ def compare(name, case, grids, repeat, specs, ref_grids=()):
     return rows
 
 
-def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None):
+def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None, scheme="tvd"):
     """FH of one local-mesh ``spec`` (n,levels,ratio,criterion) with its ratio scaled by each
     of ``ratio_factors`` and its n moved by each of ``grid_offsets`` (one flight each), and
     the spread of FH over them (module docstring)."""
@@ -245,7 +250,7 @@ def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None):
     for nk, rk in runs:
         if not 0 < rk < 1:
             continue
-        r = fly_case(_local_case(case, levels, rk, crit), grid=(nk, nk), scheme="tvd")
+        r = fly_case(_local_case(case, levels, rk, crit), grid=(nk, nk), scheme=scheme)
         rows.append((nk, rk, r))
     base = next((r.fh_m for nk, rk, r in rows if nk == n and rk == ratio), rows[0][2].fh_m)
     for nk, rk, r in rows:
@@ -263,8 +268,8 @@ def main():
     ap.add_argument("--grids", type=int, nargs="*", default=[65, 129, 193, 257])
     ap.add_argument("--tfc3-grids", type=int, nargs="*", default=[65, 129, 193])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--scheme", default="tvd", choices=["tvd", "power_law", "exponential"],
-                    help="Reynolds face flux (reynolds.SCHEMES)")
+    ap.add_argument("--scheme", default="tvd", choices=list(SCHEMES),
+                    help="Reynolds face flux of the grid study, of --compare's local rows and of --scatter")
     ap.add_argument("--family", default="adaptive", choices=list(FAMILIES))
     ap.add_argument("--profile", action="store_true", help="cProfile the femto on the finest grid")
     ap.add_argument("--compare", action="store_true",
@@ -290,14 +295,15 @@ def main():
         ref = None if args.reference_fh_nm is None else args.reference_fh_nm * 1e-9
         for name in args.scatter or ["femto_multidepth"]:
             scatter(name, DESIGNS[name](), (args.local or LOCAL_SPECS[name])[0], args.scatter_ratios,
-                    args.scatter_grids, ref)
+                    args.scatter_grids, ref, args.scheme)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
     if args.compare:
         for name, grids in (("femto_multidepth", args.grids), ("tfc3 (CML)", args.tfc3_grids),
                             ("pico_island", args.island_grids)):
             if grids:
-                compare(name, DESIGNS[name](), grids, args.repeat, args.local or LOCAL_SPECS[name], args.ref_grids)
+                compare(name, DESIGNS[name](), grids, args.repeat, args.local or LOCAL_SPECS[name], args.ref_grids,
+                        args.scheme)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
     for name, grids in (("femto_multidepth", args.grids), ("tfc3 (CML)", args.tfc3_grids)):
