@@ -62,10 +62,10 @@ from air_bearing import richardson  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_integrals import rail_segments  # noqa: E402
-from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.local_mesh import Locator, refine  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import load_case  # noqa: E402
-from hdd_sim_ros.core.airbearing.steady.local_flight import LocalForceBalance, base_mesh, velocity_field  # noqa: E402
+from hdd_sim_ros.core.airbearing.steady.local_flight import (LocalForceBalance, base_mesh, local_setup,  # noqa: E402
+                                                              velocity_field)
 
 FEMTO = ROOT / "config" / "sliders" / "femto_multidepth.yaml"
 
@@ -111,9 +111,7 @@ def pressure_load(case, mesh, theta, scheme) -> float:
     """The pressure load (N) of the Reynolds solve at ``theta`` on ``mesh``."""
     c = case.conditions
     vel = velocity_field(c, mesh)
-    st = LocalSetup.build(case.geometry, mesh, vel, ambient_pa=c.air.ambient_pa,
-                          mean_free_path_m=c.air.mean_free_path_m, viscosity_pa_s=c.air.viscosity_pa_s,
-                          slip=c.slip, h_ref_m=float(theta[0]), scheme=scheme)
+    st = local_setup(case.geometry, c, mesh, vel, float(theta[0]), scheme)
     sol = solve_reynolds(st, face_coefficients(st, *theta), None, tol=1e-10)
     if not sol.converged:
         raise RuntimeError(f"Reynolds solve did not converge on {mesh.n} cells")

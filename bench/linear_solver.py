@@ -57,7 +57,6 @@ sys.path.insert(0, str(ROOT))
 
 from hdd_sim_ros.core.airbearing.reynolds.equation import DIAGONAL_PIVOTS  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients  # noqa: E402
-from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady import local_flight  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case, solver_settings  # noqa: E402
 
@@ -79,9 +78,7 @@ def final_jacobians(case, spec):
     velocity = local_flight.velocity_field(cond, mesh)   # the disk's, as the flight's
     out = []
     for scheme in ("tvd", "power_law"):
-        st = LocalSetup.build(case.geometry, mesh, velocity, ambient_pa=air.ambient_pa,
-                              mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
-                              slip=cond.slip, h_ref_m=15e-9, scheme=scheme)
+        st = local_flight.local_setup(case.geometry, cond, mesh, velocity, 15e-9, scheme)
         P = np.ones(st.pattern.n)
         P[:mesh.n] = r.local_mesh.pressure_pa / air.ambient_pa
         _R, J = st.residual_and_jacobian(face_coefficients(st, r.fh_m, r.pitch_rad, r.roll_rad), P)

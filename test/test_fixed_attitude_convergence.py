@@ -107,13 +107,13 @@ def test_unlimited_convection_removes_the_limiter_error_on_the_local_mesh(tmp_pa
     """The 2-D film on the local mesh (uniform cells, grid-aligned femto): van Albada's
     limiter clips the slope at every pressure maximum along the flow (first-order upwind
     there; a TVD scheme is at most first order at smooth extrema, Osher & Chakravarthy,
-    SIAM J. Numer. Anal. 21, 1984). Measured 2026-12-25 at THETA on 64 / 128 / 256 / 512 cells per side: tvd 20.834 / 21.773 / 22.262
-    / 22.466 mN (7.7 / 3.6 / 1.4 / 0.5 % below fromm's 512-cell load), fromm 22.532 / 22.531
-    / 22.568 / 22.579 mN. The unlimited mean slope (Fromm 1968, the kappa = 0 scheme) is
-    second order there: its 128- and 256-cell loads agree within 0.5 %
-    and lie above the limited ones, whose step is 1.5-3.5 %."""
-    from hdd_sim_ros.core.airbearing.reynolds.local_assembly import LocalSetup
-    from hdd_sim_ros.core.airbearing.steady.local_flight import LocalForceBalance, base_mesh, velocity_field
+    SIAM J. Numer. Anal. 21, 1984). Measured 2026-12-25 at THETA on 64 / 128 / 256 / 512
+    cells per side: tvd 20.834 / 21.773 / 22.262 / 22.466 mN (7.7 / 3.6 / 1.4 / 0.5 % below
+    fromm's 512-cell load), fromm 22.532 / 22.531 / 22.568 / 22.579 mN. The unlimited mean
+    slope (Fromm 1968, the kappa = 0 scheme) is second order there: its 128- and 256-cell
+    loads agree within 0.5 % and lie above the limited ones, whose step is 1.5-3.5 %."""
+    from hdd_sim_ros.core.airbearing.steady.local_flight import (LocalForceBalance, base_mesh, local_setup,
+                                                                 velocity_field)
 
     case = _aligned_femto(tmp_path)
     c = case.conditions
@@ -122,9 +122,7 @@ def test_unlimited_convection_removes_the_limiter_error_on_the_local_mesh(tmp_pa
         for n in (128, 256):
             mesh = base_mesh(case.geometry, n, n)
             vel = velocity_field(c, mesh)
-            st = LocalSetup.build(case.geometry, mesh, vel, ambient_pa=c.air.ambient_pa,
-                                  mean_free_path_m=c.air.mean_free_path_m, viscosity_pa_s=c.air.viscosity_pa_s,
-                                  slip=c.slip, h_ref_m=THETA[0], scheme=scheme)
+            st = local_setup(case.geometry, c, mesh, vel, THETA[0], scheme)
             sol = solve_reynolds(st, face_coefficients(st, *THETA), None, tol=1e-10)
             assert sol.converged
             bal = LocalForceBalance(st, c, case.geometry, None, False, vel)

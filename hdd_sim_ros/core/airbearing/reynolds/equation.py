@@ -139,14 +139,14 @@ class ReynoldsSetup:
         flow_factor(self.slip)  # validates the name
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme: {self.scheme!r} unknown; valid: {', '.join(SCHEMES)}")
-        tvd = self.scheme in UPWIND_BIASED
+        wide = self.scheme in UPWIND_BIASED
         # the upstream-node entries only where the disk moves along the faces (V = 0
         # without skew: y faces keep the 5-point coupling, no extra LU fill)
         vmax = np.abs(self.v_yface_m_s).max(initial=0.0)
-        wide_y = tvd and bool(vmax > WIDE_Y_RATIO * np.abs(self.u_xface_m_s).max(initial=0.0))
-        if self.pattern is None or self.pattern.wide != tvd or self.pattern.wide_y != wide_y:
-            object.__setattr__(self, "pattern", _Pattern(g.nx, g.ny, wide=tvd, wide_y=wide_y))
-        if tvd:
+        wide_y = wide and bool(vmax > WIDE_Y_RATIO * np.abs(self.u_xface_m_s).max(initial=0.0))
+        if self.pattern is None or self.pattern.wide != wide or self.pattern.wide_y != wide_y:
+            object.__setattr__(self, "pattern", _Pattern(g.nx, g.ny, wide=wide, wide_y=wide_y))
+        if wide:
             object.__setattr__(self, "_lengths", _face_lengths(self.pattern, g))
 
     @property
@@ -317,10 +317,10 @@ def tvd_face_value(setup, F, P, derivatives=True):
     s2 = (P[down] - Pu) / l2
     half = 0.5 * l2 if len(setup._lengths) == 3 else np.where(pos, setup._lengths[3], setup._lengths[4])
     if setup.scheme == "fromm":   # the mean slope, unlimited (linear in P)
-        ds1 = ds2 = np.where(has, 0.5, 0.0)
-        Pf = Pu + half * (ds1 * (s1 + s2))
+        Pf = Pu + half * np.where(has, 0.5 * (s1 + s2), 0.0)
         if not derivatives:
             return Pf, None
+        ds1 = ds2 = np.where(has, 0.5, 0.0)
     else:
         u = s1 * s2
         w = 1.0 / (s1 * s1 + s2 * s2 + TVD_EPS)
@@ -446,7 +446,7 @@ def residual_and_jacobian(setup: ReynoldsSetup, coeffs: FaceCoefficients, P,
         else:
             dJa = dJb = None
     elif setup.compressible and setup.scheme in UPWIND_BIASED:
-        # central diffusion D (P_a - P_b) + limited upwind convection F P_f
+        # central diffusion D (P_a - P_b) + upwind-biased convection F P_f (tvd: limited)
         Pm = 0.5 * (Pa + Pb)
         q, dq = flow_factor(setup.slip)(coeffs.kd * Pm)
         Dc = q * Pm * G

@@ -452,11 +452,11 @@ class LocalSetup:
             raise ValueError(f"h_ref_m: must be > 0, got {self.h_ref_m!r}")
         ef, mesh = self.faces, self.mesh
         n_u = ef.T.shape[1]
-        tvd = self.scheme in UPWIND_BIASED
+        wide = self.scheme in UPWIND_BIASED
         xdir = ef.axis == 0
         umax = np.abs(self.u_face_m_s[xdir]).max(initial=0.0)
         vmax = np.abs(self.u_face_m_s[~xdir]).max(initial=0.0)
-        pat = _ExtPattern(ef, n_u, tvd, bool(vmax > WIDE_Y_RATIO * umax))
+        pat = _ExtPattern(ef, n_u, wide, bool(vmax > WIDE_Y_RATIO * umax))
         L = mesh.length_m
         la = np.where(pat.aa == ef.a, 0.0, (ef.s_a - ef.s_aa) / L)
         lb = np.where(pat.bb == ef.b, 0.0, (ef.s_bb - ef.s_b) / L)

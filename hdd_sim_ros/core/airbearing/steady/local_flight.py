@@ -252,6 +252,15 @@ def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
     return uniform_mesh(L, W, nx0, ny0, x, y)
 
 
+def local_setup(geometry, conditions, mesh, velocity, h_ref_m, scheme="tvd", interface="flux") -> LocalSetup:
+    """The Reynolds system of ``mesh`` at ``conditions`` (its air and slip model), the disk
+    moving at ``velocity`` (:func:`velocity_field`): what a local flight solves on each mesh."""
+    air = conditions.air
+    return LocalSetup.build(geometry, mesh, velocity, ambient_pa=air.ambient_pa,
+                            mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
+                            slip=conditions.slip, h_ref_m=h_ref_m, scheme=scheme, interface=interface)
+
+
 def velocity_field(conditions, mesh, velocity=None):
     """``velocity`` if given, else the disk's surface velocity ``(x_m, y_m) -> (U, V)`` (m/s)
     over ``mesh``'s slider at ``conditions`` (what a local flight's setup and balance use)."""
@@ -353,9 +362,7 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
 
     def fly(mesh, scheme_k, start, final, tolerances=(tol, reynolds_tol)):
         """Fly ``mesh``: cold (``start`` None) or from ``start(setup) -> P``."""
-        setup = LocalSetup.build(geometry, mesh, vel, ambient_pa=air.ambient_pa,
-                                 mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
-                                 slip=conditions.slip, h_ref_m=h_ref, scheme=scheme_k, interface=options.interface)
+        setup = local_setup(geometry, conditions, mesh, vel, h_ref, scheme_k, options.interface)
         problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
                                      conditions, tolerances[0], max_iter, tolerances[1])
         P0 = None if start is None else start(setup)
@@ -414,4 +421,4 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
         local_mesh=LocalMeshField(mesh, P[:mesh.n] * pa))
 
 
-__all__ = ["base_mesh", "velocity_field", "LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
+__all__ = ["base_mesh", "local_setup", "velocity_field", "LocalMeshOptions", "LocalMeshField", "LocalForceBalance", "solve_attitude_local", "CRITERIA"]
