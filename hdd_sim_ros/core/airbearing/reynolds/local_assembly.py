@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from hdd_sim_ros.core.airbearing.reynolds.cut_faces import CUT_FACES, CutFaces, cut_face_coefficients, find_cut_faces
 from hdd_sim_ros.core.airbearing.reynolds.equation import (UPWIND_BIASED, FillOrdering, read_only, residual_and_jacobian,
                                                          residual_theta_derivative)
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import TOUCHING, FaceCoefficients
@@ -73,6 +74,8 @@ class ExtendedFaces:
     tiles : (nf,) the faces whose node-to-node segments (times their extent across) tile the
         slider once per direction: all but the convection half of a flux-matched sub-face
         and the coarse side of an interpolated one (the shear integral's, :meth:`LocalSetup.poiseuille_force`)
+    cross : None, or (nf,) the cross-conductance faces of the cut faces
+        (:func:`with_cross_faces`), which are no face of the mesh
     T : (n_ext, n_u) values from the unknowns; owner : (n_ext,) unknown whose row takes
         each extended row (-1: dropped); boundary : (n_ext,) ghost nodes (P = 1)
     """
@@ -95,6 +98,7 @@ class ExtendedFaces:
     part: np.ndarray
     s_face: np.ndarray
     tiles: np.ndarray
+    cross: np.ndarray = None
 
 
 P_FLOOR = 1e-6
@@ -223,6 +227,40 @@ def extended_faces(mesh: LocalMesh, interface: str = "flux") -> ExtendedFaces:
     bb, s_bb = _far(mesh, loc, b, axis, t0, t1, s_b, cell_of, cen, low, +1, mf, ghost, gcell)
     return ExtendedFaces(n_ext, a, b, axis, s_a, s_b, t0, t1, aa, bb, s_aa, s_bb, T, own, boundary, part, s_face,
                          tiles)
+
+
+def cut_candidates(mesh: LocalMesh, ef: ExtendedFaces) -> np.ndarray:
+    """Faces that may take the cut-face flux: whole faces between two cells of one level."""
+    nc = mesh.n
+    k = np.flatnonzero((ef.part == PART_BOTH) & (ef.a < nc) & (ef.b < nc))
+    return k[mesh.level[ef.a[k]] == mesh.level[ef.b[k]]]
+
+
+def with_cross_faces(ef: ExtendedFaces, cut: CutFaces):
+    """``ef`` with the cut faces' cross conductances: per cut face the extended nodes
+    N = (P_aN + P_bN)/2 and S = (P_aS + P_bS)/2 twice, and two diffusion faces, (S, N)
+    carrying max(c2, 0) (P_S - P_N) and (N', S') carrying max(-c2, 0) (P_N' - P_S'),
+    each out of a's row into b's (:mod:`.cut_faces`). Returns (faces, positive faces,
+    negative faces)."""
+    m, n0 = cut.size, ef.n_ext
+    north, south = n0 + np.arange(m), n0 + m + np.arange(m)
+    north2, south2 = n0 + 2 * m + np.arange(m), n0 + 3 * m + np.arange(m)
+    rows = np.concatenate([np.arange(4 * m)] * 2)
+    cols = np.concatenate([cut.nbr["aN"], cut.nbr["aS"], cut.nbr["aN"], cut.nbr["aS"],
+                           cut.nbr["bN"], cut.nbr["bS"], cut.nbr["bN"], cut.nbr["bS"]])
+    T = sp.vstack([ef.T.tocsr(), sp.csr_matrix((np.full(8 * m, 0.5), (rows, cols)), shape=(4 * m, ef.T.shape[1]))])
+    f = np.concatenate([cut.face, cut.face])
+    lo, hi = np.concatenate([south, north2]), np.concatenate([north, south2])
+    cat = np.concatenate
+    faces = ExtendedFaces(
+        n0 + 4 * m, cat([ef.a, lo]), cat([ef.b, hi]), cat([ef.axis, ef.axis[f]]), cat([ef.s_a, ef.s_a[f]]),
+        cat([ef.s_b, ef.s_b[f]]), cat([ef.t0, ef.t0[f]]), cat([ef.t1, ef.t1[f]]), cat([ef.aa, lo]), cat([ef.bb, hi]),
+        cat([ef.s_aa, ef.s_a[f]]), cat([ef.s_bb, ef.s_b[f]]), T.tocsr(), cat([ef.owner, cut.b, cut.a, cut.a, cut.b]),
+        cat([ef.boundary, np.zeros(4 * m, bool)]), cat([ef.part, np.full(2 * m, PART_DIFFUSION)]),
+        cat([ef.s_face, ef.s_face[f]]), cat([ef.tiles, np.zeros(2 * m, bool)]),
+        cat([np.zeros(ef.a.size, bool) if ef.cross is None else ef.cross, np.ones(2 * m, bool)]))
+    nf = ef.a.size
+    return faces, nf + np.arange(m), nf + m + np.arange(m)
 
 
 def _coarse_tangential(mesh, loc, C, ax, tf, cen):
@@ -410,6 +448,9 @@ class LocalSetup:
     mesh : the :class:`.local_mesh.LocalMesh`; faces : its :class:`ExtendedFaces`
     u_face_m_s : (nf,) disk velocity normal to each face at its centre (m/s)
     geometry, air and slip as :class:`.equation.ReynoldsSetup`
+    cut_faces : the flux on faces an oblique rail edge cuts (:data:`.cut_faces.CUT_FACES`):
+        "strip" (the strip integrals) or "jump" (:mod:`.cut_faces`; ``cut`` holds them and
+        ``cross_faces`` the indices of their positive and negative cross faces)
     """
 
     mesh: LocalMesh
@@ -426,6 +467,9 @@ class LocalSetup:
     interface: str = "flux"
     sub_across: int = 2
     sub_cell: int = 2
+    cut_faces: str = "strip"
+    cut: CutFaces = field(default=None, repr=False)
+    cross_faces: tuple = field(default=None, repr=False)
     pattern: _UnknownPattern = field(default=None, repr=False)
     sampling: _Sampling = field(default=None, repr=False)
     ext: _ExtSetup = field(default=None, repr=False)
@@ -436,16 +480,26 @@ class LocalSetup:
     @classmethod
     def build(cls, geometry, mesh: LocalMesh, velocity, *, ambient_pa, mean_free_path_m,
               viscosity_pa_s, slip="fukui_kaneko", h_ref_m=10e-9, compressible=True,
-              scheme="power_law", interface="flux", sub_across=2, sub_cell=2) -> "LocalSetup":
+              scheme="power_law", interface="flux", sub_across=2, sub_cell=2, cut_faces="strip") -> "LocalSetup":
         """The setup of ``geometry`` on ``mesh``; ``velocity(x_m, y_m) -> (U, V)`` (m/s)."""
         flow_factor(slip)
+        if cut_faces not in CUT_FACES:
+            raise ValueError(f"cut_faces: {cut_faces!r} unknown; valid: {', '.join(CUT_FACES)}")
         ef = extended_faces(mesh, interface)
         xm = np.where(ef.axis == 0, 0.5 * (ef.s_a + ef.s_b), 0.5 * (ef.t0 + ef.t1))
         ym = np.where(ef.axis == 0, 0.5 * (ef.t0 + ef.t1), 0.5 * (ef.s_a + ef.s_b))
         U, V = velocity(xm, ym)
         uf = np.where(ef.axis == 0, np.broadcast_to(U, xm.shape), np.broadcast_to(V, xm.shape)).astype(float)
+        cut = cross = None
+        if cut_faces == "jump":
+            cut = find_cut_faces(geometry, mesh, ef, cut_candidates(mesh, ef), velocity)
+        if cut is not None:
+            ef, pos, neg = with_cross_faces(ef, cut)
+            cross = (pos, neg)
+            uf = np.concatenate([uf, np.zeros(2 * cut.size)])
         return cls(mesh, ef, geometry, uf, float(ambient_pa), float(mean_free_path_m), float(viscosity_pa_s),
-                   slip, float(h_ref_m), bool(compressible), scheme, interface, int(sub_across), int(sub_cell))
+                   slip, float(h_ref_m), bool(compressible), scheme, interface, int(sub_across), int(sub_cell),
+                   cut_faces, cut, cross)
 
     def __post_init__(self):
         if not self.h_ref_m > 0:
@@ -507,7 +561,33 @@ class LocalSetup:
         if derivatives:
             dtheta = (np.where(conv, lam[None] * dhc, 0.0), np.where(diff, dg3 * across[None], 0.0),
                       (kd / 3.0)[None] * dg3 / g3[None])
+        if self.cut is not None:
+            F, G, kd, dtheta = self._with_cut_faces((fh_m, pitch_rad, roll_rad), F, G, kd, dtheta)
         return FaceCoefficients(F, G, kd, np.zeros(0), None, dtheta)
+
+    def _with_cut_faces(self, theta, F, G, kd, dtheta):
+        """F, G, kd (and their d/d theta) with the cut faces' fluxes (:mod:`.cut_faces`):
+        c1 and F in place of the strip's G and F, the cross faces' G = max(+-c2, 0) and
+        the cut face's kd."""
+        cut, (pos, neg) = self.cut, self.cross_faces
+        mesh = self.mesh
+        (c1, c2, Fc), d = cut_face_coefficients(cut, mesh.length_m, mesh.width_m, self.h_ref_m, self.lambda_scale,
+                                                theta, derivatives=dtheta is not None)
+        f = cut.face
+        F, G, kd = F.copy(), G.copy(), kd.copy()
+        F[f], G[f] = Fc, c1
+        G[pos] = np.maximum(c2, NO_CONDUCTANCE)
+        G[neg] = np.maximum(-c2, NO_CONDUCTANCE)
+        kd[pos] = kd[neg] = kd[f]
+        if dtheta is None:
+            return F, G, kd, None
+        dF, dG, dkd = (x.copy() for x in dtheta)
+        dc1, dc2, dFc = d
+        dF[:, f], dG[:, f] = dFc, dc1
+        dG[:, pos] = np.where(c2 > 0, dc2, 0.0)
+        dG[:, neg] = np.where(c2 < 0, -dc2, 0.0)
+        dkd[:, pos] = dkd[:, neg] = dkd[:, f]
+        return F, G, kd, (dF, dG, dkd)
 
     def face_integrals(self, fh_m, pitch_rad, roll_rad, derivatives=False):
         """(g3, hc, dg3, dhc) of every extended face: the strip integrals <1/I3> and <I2/I3> of
@@ -629,6 +709,8 @@ class LocalSetup:
         for node, sign in ((ef.a, 1.0), (ef.b, -1.0)):   # the face is on a's high side
             c = cell_of[node]
             ok = (c >= 0) & (ef.part != PART_CONVECTION)    # each sub-face once
+            if ef.cross is not None:
+                ok &= ~ef.cross
             for axis in (0, 1):
                 m = ok & (ef.axis == axis)
                 np.add.at(out[axis], c[m], sign * pf[m] * length[m])

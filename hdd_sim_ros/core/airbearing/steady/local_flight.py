@@ -252,13 +252,15 @@ def base_mesh(geometry, nx0: int, ny0: int) -> LocalMesh:
     return uniform_mesh(L, W, nx0, ny0, x, y)
 
 
-def local_setup(geometry, conditions, mesh, velocity, h_ref_m, scheme="tvd", interface="flux") -> LocalSetup:
+def local_setup(geometry, conditions, mesh, velocity, h_ref_m, scheme="tvd", interface="flux",
+                cut_faces="strip") -> LocalSetup:
     """The Reynolds system of ``mesh`` at ``conditions`` (its air and slip model), the disk
     moving at ``velocity`` (:func:`velocity_field`): what a local flight solves on each mesh."""
     air = conditions.air
     return LocalSetup.build(geometry, mesh, velocity, ambient_pa=air.ambient_pa,
                             mean_free_path_m=air.mean_free_path_m, viscosity_pa_s=air.viscosity_pa_s,
-                            slip=conditions.slip, h_ref_m=h_ref_m, scheme=scheme, interface=interface)
+                            slip=conditions.slip, h_ref_m=h_ref_m, scheme=scheme, interface=interface,
+                            cut_faces=cut_faces)
 
 
 def velocity_field(conditions, mesh, velocity=None):
