@@ -27,6 +27,7 @@ from hdd_sim_ros.core.airbearing.bpm.homogenization import DISK_MOTIONS, MAX_TAY
 from hdd_sim_ros.core.airbearing.bpm.zones import Zone, ZonedDisk
 from hdd_sim_ros.core.airbearing.design.conditions import SEA_LEVEL_PRESSURE_PA, SLIP_MODELS, STANDARD_TEMPERATURE_C, AirProperties, OperatingConditions
 from hdd_sim_ros.core.airbearing.design.geometry import BUMP_SHAPES, BumpProtrusion, MapProtrusion, Rail, SliderGeometry, WallProfile
+from hdd_sim_ros.core.airbearing.reynolds.cut_faces import CUT_FACES
 from hdd_sim_ros.core.airbearing.reynolds.interface_forces import InterfaceForces
 
 # Standard-air constants (CML Air convention, shared/reference/cml_rail_format.md); not in units.py.
@@ -103,10 +104,11 @@ DEFAULT_PRESET = "accurate"
 """The preset of a design (or CML import) that names none: accurate by default (issue 12)."""
 TENSOR_PRESET = "graded"
 """What a preset's local mesh becomes for a case the local mesh does not model (fly.py)."""
-LOCAL_MESH_KEYS = ("criterion", "ratio", "levels")
+LOCAL_MESH_KEYS = ("criterion", "ratio", "levels", "cut_faces")
 """Solver keys of the local mesh alone (``grid: local``)."""
 SOLVER_CHOICES = {"scheme": ("power_law", "tvd", "fromm", "exponential"), "grid": ("uniform", "adaptive", "local"),
-                  "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry", "pressure+geometry")}
+                  "preset": tuple(SOLVER_PRESETS), "criterion": ("pressure", "geometry", "pressure+geometry"),
+                  "cut_faces": CUT_FACES}
 """Valid values of the solver's string options (flux scheme of reynolds.py; grid family)."""
 
 _F, _I, _B, _S, _L, _M = "float", "int", "bool", "str", "list", "map"
@@ -148,7 +150,7 @@ SCHEMA = {s.name: s for s in (
              _f("scheme", _S, choices=SOLVER_CHOICES["scheme"]), _f("grid", _S, choices=SOLVER_CHOICES["grid"]),
              _f("preset", _S, choices=SOLVER_CHOICES["preset"]),
              _f("criterion", _S, choices=SOLVER_CHOICES["criterion"]), _f("ratio", _F, minimum=0, exclusive=True),
-             _f("levels", _I, minimum=1)),
+             _f("levels", _I, minimum=1), _f("cut_faces", _S, choices=SOLVER_CHOICES["cut_faces"])),
 )}
 """Section name -> :class:`~hdd_sim_ros.core.config.schema.Section` of the design file
 (``rails[]``: each rail; ``walls.*``: each wall profile)."""
@@ -157,7 +159,8 @@ SOLVER_KEYS = {"nx": ("nx", 1), "ny": ("ny", 1), "initial_fh_nm": ("initial_fh_m
                "initial_roll_urad": ("initial_roll_rad", RAD_PER_URAD),
                "equilibrium_tolerance": ("equilibrium_tolerance", 1), "reynolds_tolerance": ("reynolds_tolerance", 1),
                "scheme": ("scheme", 1), "grid": ("grid", 1), "preset": ("preset", 1),
-               "criterion": ("criterion", 1), "ratio": ("ratio", 1), "levels": ("levels", 1)}
+               "criterion": ("criterion", 1), "ratio": ("ratio", 1), "levels": ("levels", 1),
+               "cut_faces": ("cut_faces", 1)}
 """YAML solver key -> (SI key in SliderCase.solver, factor)."""
 FORCE_KEYS = {"intermolecular": ("intermolecular", None), "hamaker_a_j": ("hamaker_a_j", 1.0),
               "hamaker_b_jm6": ("hamaker_b_jm6", 1.0), "electrostatic": ("electrostatic", None),

@@ -74,7 +74,8 @@ class CutFaces:
 
     face, a, b : (m,) extended face and its two cells
     nbr : the four tangential neighbour cells ``aN, aS, bN, bS``, (m,) each
-    nu : (m, 2) edge normal away from a's side; es : (m, 2) the face's normal axis
+    nu : (m, 2) edge normal away from a's side; edge_m : (m, 2) a point of the edge (m)
+    es : (m, 2) the face's normal axis
     d1, d2 : (m, 2) the stencil's two differences' position vectors (X)
     dr1, dr2 : (m,) their distance beyond the edge (X)
     l1, l2 : (m,) the face's length on a's side and beyond (X)
@@ -88,6 +89,7 @@ class CutFaces:
     b: np.ndarray
     nbr: dict
     nu: np.ndarray
+    edge_m: np.ndarray
     es: np.ndarray
     d1: np.ndarray
     d2: np.ndarray
@@ -225,7 +227,7 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     mid = 0.5 * (fa + fb)
     U, V = velocity(mid[:, 0], mid[:, 1])
     U, V = np.broadcast_to(U, mid[:, 0].shape), np.broadcast_to(V, mid[:, 0].shape)
-    return CutFaces(f, a, b, nbr, nu, es, d1, d2, dr1, dr2, (1.0 - frac2) * length, frac2 * length, p1, p2,
+    return CutFaces(f, a, b, nbr, nu, q1, es, d1, d2, dr1, dr2, (1.0 - frac2) * length, frac2 * length, p1, p2,
                     recess(p1), recess(p2), f1, f2, recess(f1), recess(f2),
                     np.where(ax == 0, U, V).astype(float), (U * nu[:, 0] + V * nu[:, 1]).astype(float))
 

@@ -43,6 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hdd_sim_ros.core.airbearing.reynolds.cut_faces import CUT_FACES
 from hdd_sim_ros.core.airbearing.reynolds.disk_velocity import disk_velocity
 from hdd_sim_ros.core.airbearing.reynolds.equation import settled, solve_reynolds
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients
@@ -64,13 +65,16 @@ class LocalMeshOptions:
 
     criterion : "pressure" or "geometry" (eq. 7.12); ratio : r of Tol1 = r max eps, in (0, 1)
     (eq. 7.13); levels : refinement rounds (>= 1); interface : "flux" (conservative) or
-    "interpolation" (the reference's, for comparison), :mod:`.local_assembly`
+    "interpolation" (the reference's, for comparison), :mod:`.local_assembly`;
+    cut_faces : the flux where an oblique rail edge cuts the refined meshes' faces, "strip"
+    or "jump" (:mod:`..reynolds.cut_faces`)
     """
 
     criterion: str = "pressure"
     ratio: float = 0.2
     levels: int = 3
     interface: str = "flux"
+    cut_faces: str = "strip"
 
     def __post_init__(self):
         if self.criterion not in CRITERIA:
@@ -81,6 +85,8 @@ class LocalMeshOptions:
             raise ValueError(f"solver.levels: must be an integer >= 1, got {self.levels!r}")
         if self.interface not in INTERFACES:
             raise ValueError(f"solver.interface: {self.interface!r} unknown; valid: {', '.join(INTERFACES)}")
+        if self.cut_faces not in CUT_FACES:
+            raise ValueError(f"solver.cut_faces: {self.cut_faces!r} unknown; valid: {', '.join(CUT_FACES)}")
 
     def base_cells(self, nx: int, ny: int):
         """Base mesh cells for the equivalent finest grid of nx x ny nodes: (n - 1) / 2^levels."""
@@ -364,7 +370,8 @@ def solve_attitude_local(geometry, conditions, options: LocalMeshOptions = Local
 
     def fly(mesh, scheme_k, start, final, tolerances=(tol, reynolds_tol)):
         """Fly ``mesh``: cold (``start`` None) or from ``start(setup) -> P``."""
-        setup = local_setup(geometry, conditions, mesh, vel, h_ref, scheme_k, options.interface)
+        setup = local_setup(geometry, conditions, mesh, vel, h_ref, scheme_k, options.interface,
+                            options.cut_faces if scheme_k == scheme else "strip")
         problem = LevelProblem.build(setup, LocalForceBalance(setup, conditions, geometry, forces, shear_moment, vel),
                                      conditions, tolerances[0], max_iter, tolerances[1])
         P0 = None if start is None else start(setup)
