@@ -178,6 +178,9 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     q1, q2 = seg[e, :2], seg[e, 2:]
     inside = lambda p: np.all((p > lo + pad) & (p < hi - pad), axis=1)   # noqa: E731
     ok &= ~inside(q1) & ~inside(q2)
+    k = np.flatnonzero(ok)
+    f, ax, a, b, q1, q2, lo, hi = f[k], ax[k], a[k], b[k], q1[k], q2[k], lo[k], hi[k]
+    nbr = {name: n[k] for name, n in nbr.items()}
     tang = (q2 - q1) / np.linalg.norm(q2 - q1, axis=1)[:, None]
     nu = np.stack([tang[:, 1], -tang[:, 0]], 1)
     nu[np.einsum("ij,ij->i", cen[a] - q1, nu) > 0] *= -1.0
@@ -192,7 +195,7 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     step = np.abs(s2 - s1)
     near = np.abs(dist) < NEAR_EDGE * np.min(hi - lo, 1)[:, None]
     dev = np.where(dist > 0, np.abs(rec - s2[:, None]), np.abs(rec - s1[:, None]))
-    ok &= np.all(near | (dev < FLAT_TOLERANCE * step[:, None]), 1) & (step > MIN_STEP_M)
+    ok = np.all(near | (dev < FLAT_TOLERANCE * step[:, None]), 1) & (step > MIN_STEP_M)
     k = np.flatnonzero(ok)
     if not k.size:
         return None
