@@ -74,6 +74,7 @@ import numpy as np  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from hdd_sim_ros.core.airbearing.reynolds.cut_faces import CUT_FACES  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.equation import SCHEMES  # noqa: E402
 from hdd_sim_ros.core.airbearing.steady.fly import fly_case, load_case, solver_settings  # noqa: E402
 
@@ -179,16 +180,45 @@ def _timed(case, repeat, **options):
     return r, float(np.median(times))
 
 
-def _local_case(case, levels, ratio, criterion):
+def _local_case(case, levels, ratio, criterion, cut_faces="strip"):
     """``case`` on the local mesh with these settings over its own solver settings."""
     return dataclasses.replace(case, solver={**solver_settings(case), "grid": "local", "levels": int(levels),
-                                             "ratio": float(ratio), "criterion": criterion})
+                                             "ratio": float(ratio), "criterion": criterion, "cut_faces": cut_faces})
 
 
-def compare(name, case, grids, repeat, specs, ref_grids=(), local_scheme="tvd"):
-    """Nodes, time and FH error of uniform, graded and local meshes (``local_scheme``) against
-    the uniform family's extrapolated FH from ``ref_grids`` (none: the graded family's from
-    ``grids``; both families tvd)."""
+def local_spec(spec, scheme, cut_faces):
+    """(n, levels, ratio, criterion, scheme, cut_faces) of a spec ``n,levels,ratio,criterion``
+    with optional ``,scheme[,cut_faces]`` (default: ``scheme``, ``cut_faces``)."""
+    parts = spec.split(",")
+    if not 4 <= len(parts) <= 6:
+        raise SystemExit(f"--local {spec!r}: expected n,levels,ratio,criterion[,scheme[,cut_faces]]")
+    n, levels, ratio, crit = parts[:4]
+    scheme = parts[4] if len(parts) > 4 else scheme
+    cut_faces = parts[5] if len(parts) > 5 else cut_faces
+    if scheme not in SCHEMES or cut_faces not in CUT_FACES:
+        raise SystemExit(f"--local {spec!r}: scheme one of {', '.join(SCHEMES)}, cut_faces one of {', '.join(CUT_FACES)}")
+    return int(n), int(levels), float(ratio), crit, scheme, cut_faces
+
+
+def local_reference(case, ns):
+    """Richardson FH of the local mesh refined everywhere (one level over a uniform base,
+    every cell flagged), fromm with the jump cut faces, on the finest-level ``ns``: the
+    femto's converges monotonically at order ~2.6 (10.5106 / 10.5028 / 10.5006 nm on 257 /
+    385 / 513), where the tensor families' oblique cut cells are first order (README)."""
+    fhs = []
+    for n in ns:
+        r = fly_case(_local_case(case, 1, 1e-9, "pressure", "jump"), grid=(n, n), scheme="fromm")
+        print(f"  reference mesh {n} (uniform {n - 1} cells, fromm, jump): FH {r.fh_m * 1e9:.4f} nm, "
+              f"{r.wall_time_s:.1f} s", flush=True)
+        fhs.append(r.fh_m)
+    return richardson(list(ns), fhs)
+
+
+def compare(name, case, grids, repeat, specs, ref_grids=(), local_scheme="tvd", cut_faces="strip", ref_local=()):
+    """Nodes, time and FH error of uniform, graded and local meshes (``local_scheme``,
+    ``cut_faces`` unless a spec names its own) against the uniform family's extrapolated FH
+    from ``ref_grids`` (none: the graded family's from ``grids``; both families tvd), or the
+    local reference family's (:func:`local_reference`) from ``ref_local``."""
     print(f"== {name}: uniform vs graded vs local, median of {repeat}")
     rows = []
     graded, uniform = [], {}
@@ -206,9 +236,9 @@ def compare(name, case, grids, repeat, specs, ref_grids=(), local_scheme="tvd"):
             rows.append(("uniform", f"{n}x{n}", r, t))
             uniform[n] = r.fh_m
     for spec in specs:
-        n, levels, ratio, crit = spec.split(",")
-        r, t = _timed(_local_case(case, levels, ratio, crit), repeat, grid=(int(n), int(n)), scheme=local_scheme)
-        rows.append(("local", f"{spec}{'' if local_scheme == 'tvd' else ',' + local_scheme}", r, t))
+        n, levels, ratio, crit, scheme, cut = local_spec(spec, local_scheme, cut_faces)
+        r, t = _timed(_local_case(case, levels, ratio, crit, cut), repeat, grid=(n, n), scheme=scheme)
+        rows.append(("local", f"{n},{levels},{ratio:g},{crit},{scheme},{cut}", r, t))
     ext, p = richardson(grids, graded)
     if ext is not None:
         print(f"graded family's Richardson FH {ext * 1e9:.4f} nm (order {p:.2f}, grids {grids})")
@@ -220,6 +250,13 @@ def compare(name, case, grids, repeat, specs, ref_grids=(), local_scheme="tvd"):
             ref, what = uext, f"uniform Richardson from {list(ref_grids)}, order {up:.2f}"
         else:
             print(f"uniform Richardson from {list(ref_grids)}: {up}; falling back to the graded family")
+    if ref_local:
+        lext, lp = local_reference(case, ref_local)
+        if lext is not None:
+            print(f"(tensor reference: {ref * 1e9:.4f} nm, {what})")
+            ref, what = lext, f"local fromm + jump refined everywhere, Richardson from {list(ref_local)}, order {lp:.2f}"
+        else:
+            print(f"local reference from {list(ref_local)}: {lp}; keeping {what}")
     print(f"converged FH {ref * 1e9:.4f} nm ({what})")
     print(f"{'family':8s} {'grid':22s} {'nodes':>7s} {'time s':>7s} {'FH nm':>9s} {'error %':>8s}")
     for fam, grid, r, t in rows:
@@ -236,12 +273,11 @@ def compare(name, case, grids, repeat, specs, ref_grids=(), local_scheme="tvd"):
     return rows
 
 
-def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None, scheme="tvd"):
-    """FH of one local-mesh ``spec`` (n,levels,ratio,criterion) with its ratio scaled by each
+def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None, scheme="tvd", cut_faces="strip"):
+    """FH of one local-mesh ``spec`` (:func:`local_spec`) with its ratio scaled by each
     of ``ratio_factors`` and its n moved by each of ``grid_offsets`` (one flight each), and
     the spread of FH over them (module docstring)."""
-    n, levels, ratio, crit = spec.split(",")
-    n, ratio = int(n), float(ratio)
+    n, levels, ratio, crit, scheme, cut = local_spec(spec, scheme, cut_faces)
     runs = sorted({(n, ratio * f) for f in ratio_factors} | {(n + dn, ratio) for dn in grid_offsets})
     print(f"== {name}: scatter of local {spec} over ratio x {list(ratio_factors)} and n + {list(grid_offsets)}")
     print(f"{'n':>5s} {'ratio':>8s} {'nodes':>7s} {'time s':>7s} {'FH nm':>9s} {'vs spec %':>9s}"
@@ -250,7 +286,7 @@ def scatter(name, case, spec, ratio_factors, grid_offsets, reference_fh_m=None, 
     for nk, rk in runs:
         if not 0 < rk < 1:
             continue
-        r = fly_case(_local_case(case, levels, rk, crit), grid=(nk, nk), scheme=scheme)
+        r = fly_case(_local_case(case, levels, rk, crit, cut), grid=(nk, nk), scheme=scheme)
         rows.append((nk, rk, r))
     base = next((r.fh_m for nk, rk, r in rows if nk == n and rk == ratio), rows[0][2].fh_m)
     for nk, rk, r in rows:
@@ -270,6 +306,11 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--scheme", default="tvd", choices=list(SCHEMES),
                     help="Reynolds face flux of the grid study, of --compare's local rows and of --scatter")
+    ap.add_argument("--cut-faces", default="strip", choices=list(CUT_FACES),
+                    help="flux on the faces oblique rail edges cut, for --compare's local rows and --scatter")
+    ap.add_argument("--ref-local", type=int, nargs="*", default=[],
+                    help="--compare's converged FH from the local mesh refined everywhere (fromm, jump) on "
+                         "these finest-level n (e.g. 257 385 513), in place of --ref-grids' tensor family")
     ap.add_argument("--family", default="adaptive", choices=list(FAMILIES))
     ap.add_argument("--profile", action="store_true", help="cProfile the femto on the finest grid")
     ap.add_argument("--compare", action="store_true",
@@ -295,7 +336,7 @@ def main():
         ref = None if args.reference_fh_nm is None else args.reference_fh_nm * 1e-9
         for name in args.scatter or ["femto_multidepth"]:
             scatter(name, DESIGNS[name](), (args.local or LOCAL_SPECS[name])[0], args.scatter_ratios,
-                    args.scatter_grids, ref, args.scheme)
+                    args.scatter_grids, ref, args.scheme, args.cut_faces)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
     if args.compare:
@@ -303,7 +344,7 @@ def main():
                             ("pico_island", args.island_grids)):
             if grids:
                 compare(name, DESIGNS[name](), grids, args.repeat, args.local or LOCAL_SPECS[name], args.ref_grids,
-                        args.scheme)
+                        args.scheme, args.cut_faces, args.ref_local)
         print(f"total {time.perf_counter() - t:.1f} s")
         return
     for name, grids in (("femto_multidepth", args.grids), ("tfc3 (CML)", args.tfc3_grids)):

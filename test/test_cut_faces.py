@@ -148,3 +148,28 @@ def test_femto_fixed_attitude_loads_lose_the_cut_cells_error():
     assert spread(jump) < 0.4 * spread(strip), (jump, strip)
     fine = _load(case, 256, "jump")
     assert -0.002 < fine / ref - 1 < 0.004, fine
+
+
+@pytest.mark.slow
+def test_femto_flights_with_the_jump_faces_scatter_less_and_land_on_the_limit():
+    """The femto flown on the local mesh (257-equivalent, 1 level, pressure criterion, ratio
+    0.02) with fromm, n moved by -16 / 0 / +16: with the jump faces FH 10.4885 / 10.4903 /
+    10.4593 nm (spread 0.3 %, within 0.4 % of the converged 10.4985 nm,
+    test_local_mesh.FEMTO_CONVERGED_FH_M), with the strips 10.8 nm (+2.9 %, spread ~1.7 %
+    over n and the ratio, README)."""
+    from hdd_sim_ros.core.airbearing.steady.fly import fly_case
+    converged = 10.4985e-9
+    fh = {}
+    for cut in ("jump", "strip"):
+        for n in (241, 257, 273):
+            case = load_slider(FEMTO, {"solver.grid": "local", "solver.nx": n, "solver.ny": n, "solver.levels": 1,
+                                       "solver.ratio": 0.02, "solver.criterion": "pressure", "solver.scheme": "fromm",
+                                       "solver.cut_faces": cut})
+            r = fly_case(case)
+            assert r.converged, r.message
+            fh[cut, n] = r.fh_m
+    jump = np.array([fh["jump", n] for n in (241, 257, 273)])
+    strip = np.array([fh["strip", n] for n in (241, 257, 273)])
+    assert np.all(np.abs(jump / converged - 1) < 5e-3), jump
+    assert (jump.max() - jump.min()) / converged < 5e-3, jump
+    assert np.all(strip / converged - 1 > 0.015), strip

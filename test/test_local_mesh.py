@@ -281,20 +281,24 @@ def test_level_boundaries_keep_the_converged_load_with_flux_matching():
     assert _wavy_load(m, "interpolation") / ref - 1 < -0.03
 
 
-FEMTO_CONVERGED_FH_M = 10.55e-9
-"""The femto's converged FH: Richardson extrapolation of the uniform tensor family
-(``bench/air_bearing.py --compare``, the grids' FH 10.4363 / 10.4876 / 10.5111 / 10.5228 nm on
-257 / 385 / 513 / 641: 10.566 nm from 257-513 (order 1.25), 10.548 nm from 385-641 (order
-1.72)). The graded family's 10.60 / 10.63 nm (129 / 193) are not in its asymptotic range
-(pitch 119 urad against the uniform family's 124.2; README)."""
+FEMTO_CONVERGED_FH_M = 10.4985e-9
+"""The femto's converged FH (measured 2026-12-25, shear moment on): the local mesh refined
+everywhere (uniform 256 / 384 / 512 cells per side) flown with fromm and the jump cut faces
+(``solver.cut_faces: jump``), 10.5106 / 10.5028 / 10.5006 nm, monotone at order ~2.6, limit
+10.4985 nm; the same meshes with the strip integrals, 10.7937 / 10.6834 / 10.6368 nm, first
+order, limit 10.497 nm; with tvd and the jump faces 10.2804 / 10.3723 / 10.4113 nm, order
+~1.4, limit ~10.49 (``bench/air_bearing.py --compare --ref-local 257 385 513``). The
+tensor uniform family's 10.548 nm (Richardson of 385 / 513 / 641, tvd) extrapolated grids
+whose oblique cut cells are first order: its fitted order 1.72 overshoots (README)."""
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("n,levels", [(257, 1), (513, 2)])
 def test_local_mesh_femto_fh_within_half_a_percent_of_the_converged(n, levels):
-    """The femto on the local mesh with a 128-cell base (pressure criterion, ratio 0.02):
-    FH within 0.5 % of the uniform family's Richardson value (measured 10.5286 / 10.5217 nm,
-    -0.18 / -0.25 %, 27k / 51k nodes). A 64-cell base does not get there by levels alone
+    """The femto on the local mesh with a 128-cell base (pressure criterion, ratio 0.02, tvd,
+    strip cut faces): FH within 0.5 % of the converged value (measured 10.5286 / 10.5217 nm,
+    +0.29 / +0.22 %, 27k / 51k nodes; there by the cancellation of the limiter's and the cut
+    cells' errors, README). A 64-cell base does not get there by levels alone
     (10.395 / 10.435 / 10.460 nm with 2 / 3 / 4 levels): its unflagged cells keep the base
     mesh's error."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case
