@@ -37,6 +37,10 @@ clipping at the pressure maxima, README) and ``--band-levels 4``, measured 2026-
 uniform meshes give 15.313 / 14.982 mN on 128 / 256 (+4.0 / +1.8 %: the cut cells' error
 alone), the band's steps halve (-0.346 / -0.198 / -0.098 / -0.049 mN on 128), and the
 band limits are 14.573 / 14.649 mN, so what is left is -1.0 / -0.5 %, first order too.
+With ``--cut-faces jump`` (the step's jump conditions on the cut faces) the uniform meshes
+give 14.868 / 14.734 mN on 128 / 256 and the 512 mesh 14.707 (the preload is 14.710): the
+cut cells' first-order part is gone; the band then moves the 128-cell load by -0.18 / -0.87 %
+(1 / 2 levels), the level boundaries along the band's edges (measured 2026-12-25).
 On the femto with its oblique edges squared off, a band of 1-3 levels along its
 grid-aligned edges moves fromm's 128-cell load by +0.39 / +0.06 / -0.13 % (14.995 / 15.053
 / 15.004 / 14.975 mN; uniform 256 / 512: 15.009 / 15.009): the level boundaries along the
@@ -59,6 +63,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
 from air_bearing import richardson  # noqa: E402
+from hdd_sim_ros.core.airbearing.reynolds.cut_faces import CUT_FACES  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.equation import solve_reynolds  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_coefficients import face_coefficients  # noqa: E402
 from hdd_sim_ros.core.airbearing.reynolds.face_integrals import rail_segments  # noqa: E402
@@ -107,25 +112,25 @@ def cells_on(mesh, segments) -> np.ndarray:
     return out & (mesh.level == mesh.level.max())
 
 
-def pressure_load(case, mesh, theta, scheme) -> float:
+def pressure_load(case, mesh, theta, scheme, cut_faces="strip") -> float:
     """The pressure load (N) of the Reynolds solve at ``theta`` on ``mesh``."""
     c = case.conditions
     vel = velocity_field(c, mesh)
-    st = local_setup(case.geometry, c, mesh, vel, float(theta[0]), scheme)
+    st = local_setup(case.geometry, c, mesh, vel, float(theta[0]), scheme, cut_faces=cut_faces)
     sol = solve_reynolds(st, face_coefficients(st, *theta), None, tol=1e-10)
     if not sol.converged:
         raise RuntimeError(f"Reynolds solve did not converge on {mesh.n} cells")
     return float(LocalForceBalance(st, c, case.geometry, None, False, vel).loads(sol.P, theta)[0])
 
 
-def band_sequence(case, mesh, theta, levels, scheme) -> BandSequence:
+def band_sequence(case, mesh, theta, levels, scheme, cut_faces="strip") -> BandSequence:
     """The loads on ``mesh`` (uniform) and with its oblique-edge band halved 1..``levels`` times."""
     segs = oblique_segments(case.geometry)
     side = mesh.nx0 << int(mesh.level.max())
-    loads, cells = [pressure_load(case, mesh, theta, scheme)], [mesh.n]
+    loads, cells = [pressure_load(case, mesh, theta, scheme, cut_faces)], [mesh.n]
     for _ in range(levels):
         mesh = refine(mesh, cells_on(mesh, segs))
-        loads.append(pressure_load(case, mesh, theta, scheme))
+        loads.append(pressure_load(case, mesh, theta, scheme, cut_faces))
         cells.append(mesh.n)
     return BandSequence(side, loads, cells)
 
@@ -139,6 +144,8 @@ def main(argv=None):
     ap.add_argument("--interiors", type=int, default=2, help="meshes of the family: the base and its refinements")
     ap.add_argument("--band-levels", type=int, default=3)
     ap.add_argument("--scheme", default="tvd")
+    ap.add_argument("--cut-faces", default="strip", choices=CUT_FACES,
+                    help="flux on the faces the oblique edges cut (jump: reynolds/cut_faces.py)")
     a = ap.parse_args(argv)
     case = load_case(a.slider)
     theta = np.array([a.attitude[0] * 1e-9, a.attitude[1] * 1e-6, a.attitude[2] * 1e-6])
@@ -151,7 +158,7 @@ def main(argv=None):
         if k:
             mesh = refine(mesh, np.ones(mesh.n, bool))
         t0 = time.perf_counter()
-        s = band_sequence(case, mesh, theta, a.band_levels, a.scheme)
+        s = band_sequence(case, mesh, theta, a.band_levels, a.scheme, a.cut_faces)
         seqs.append(s)
         steps = np.diff(s.loads_n)
         print(f"{s.cells_per_side:4d} cells: load {s.loads_n[0] * 1e3:.5f} mN; band 1..{a.band_levels}: "
