@@ -8,8 +8,8 @@ strip when it is not. That is a first-order error along the edge which changes e
 with the mesh (femto at a fixed attitude, 112-144 cells per side: loads 3-5 % high,
 scattering over 2.8 %; README, "How much of the local mesh's -0.18 %").
 
-Here the faces whose stencil box -- the centres of a and b and of their four tangential
-neighbours -- one straight edge crosses (no vertex inside, both sides flat up to the
+Here the faces between two cells of one level whose stencil box -- the centres of a and b
+and of their four tangential neighbours, of any level -- one straight edge crosses (no vertex inside, both sides flat up to the
 crown) get their flux from the local solution that honours the edge (an immersed-interface
 construction, LeVeque and Li, SIAM J. Numer. Anal. 31, 1994): in dimensionless X = x/L::
 
@@ -167,8 +167,12 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
             nbr[name + label] = loc.find(*loc.units_of(px, py))
     ok = np.ones(f.size, bool)
     for n in nbr.values():
-        ok &= (n >= 0) & (mesh.level[np.maximum(n, 0)] == mesh.level[a])
+        ok &= n >= 0
     pts = np.stack([cen[a], cen[b]] + [cen[np.maximum(nbr[k], 0)] for k in ("aN", "aS", "bN", "bS")], 1)
+    # the two differences must span the plane (neighbours of another level sit off the axes)
+    d1, d2 = pts[:, 1] - pts[:, 0], 0.5 * (pts[:, 2] + pts[:, 4] - pts[:, 3] - pts[:, 5])
+    cross = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+    ok &= cross > 0.5 * np.linalg.norm(d1, axis=1) * np.linalg.norm(d2, axis=1)
     lo, hi = pts.min(1), pts.max(1)
     pad = 1e-9 * (hi - lo)
     hits = _segment_hits(seg, lo + pad, hi - pad)
