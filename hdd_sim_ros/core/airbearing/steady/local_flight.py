@@ -18,7 +18,7 @@
    resolved gradient raises it and starves the pads (FH 9.84 nm, 10.9k nodes, 5 levels,
    ratio 0.1); with a fixed Tol1 and no 2^l, FH 10.342 / 10.335 nm at 21k / 48k nodes
    (finest 1/256, 1/384); with 2^l, 10.383 / 10.400 nm at 35k / 54k nodes (finest 1/1024,
-   1/2048; 32-cell base, before the shear fix), below the converged 10.548 nm (README).
+   1/2048; 32-cell base, before the shear fix), below the converged 10.4985 nm (README).
 
 The Reynolds system of a mesh is :class:`.local_assembly.LocalSetup` (the tensor grid's
 face fluxes, conservative flux matching between levels); its LU is the same sparse direct
@@ -32,9 +32,11 @@ Couette part uses the cell-centre gap, its Poiseuille part the faces' strip inte
 :data:`SEQUENCE_MIN_CELLS` cells is cold-started on its every other line, which also flags
 the first refinement. The base must be fine enough: cells below Tol1 keep its error (femto,
 ratio 0.02: 64 base cells and 2 / 3 / 4 levels 10.395 / 10.435 / 10.460 nm; 128 base cells
-and 1 / 2 levels 10.529 / 10.522 nm, the uniform family's Richardson value 10.548 nm;
-README). Not supported here: bit-patterned disks, 1-D
-sliders and the time-dependent film (those keep the tensor grid).
+and 1 / 2 levels 10.529 / 10.522 nm, tvd; the converged value 10.4985 nm, README). On faces
+an oblique rail edge cuts, ``cut_faces="jump"`` (:mod:`..reynolds.cut_faces`) replaces the
+strips' first-order flux on the refined meshes: with ``scheme="fromm"`` the femto's 257 / 1
+is then -0.08 % and within -0.1 .. -0.4 % for n = 225 .. 289. Not supported here:
+bit-patterned disks, 1-D sliders and the time-dependent film (those keep the tensor grid).
 """
 from __future__ import annotations
 
