@@ -13,7 +13,8 @@ Workflow
    step that cannot be taken raises :class:`.transient.FilmStepFailed`.
    Or on a local adaptive mesh (:mod:`.local_mesh`: cells halved where a criterion flags
    them, 2:1 balanced; :mod:`.local_assembly`: the same face fluxes on its cells, flux
-   matching at the level boundaries, the same Newton and sparse LU).
+   matching at the level boundaries, the same Newton and sparse LU; :mod:`.cut_faces`: the
+   faces an oblique rail edge cuts, from the local solution with the step's jump conditions).
 4. Interfacial forces of the gap (:mod:`.interface_forces`: intermolecular, electrostatic,
    asperity contact, eqs. 2.25-2.27; the stiff default contact law below the floor).
 """
