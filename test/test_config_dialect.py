@@ -79,7 +79,7 @@ CONTEXT = {   # what a section needs around a field so that the field is valid a
     "tfc": {"tfc": {"peak_nm": 2.0, "center_mm": [0.84, 0.35], "radius_um": [20.0, 20.0]}},
     "solver.preset": {"solver": {}},   # the file's own nx, ny, scheme, grid win over any preset
     "operating.disk_zones[]": {"operating.disk_zones": [{"wedge_deg": 10.0}, {"wedge_deg": 350.0}]},
-    **{f"solver.{k}": {"solver": {"grid": "local"}} for k in ("criterion", "ratio", "levels")},   # local mesh only
+    **{f"solver.{k}": {"solver": {"grid": "local"}} for k in ("criterion", "ratio", "levels", "cut_faces")},   # local mesh only
 }
 CANDIDATES = {"float": (0.37, 1.3, 0.05, 3.0, 25.0, 50.0), "int": (5, 2, 3, 1, 65), "bool": (True, False),
               "str": ("renamed",)}
