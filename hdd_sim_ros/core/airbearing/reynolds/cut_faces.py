@@ -151,12 +151,26 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     seg = rail_segments(geometry)
     if not seg.size or not candidates.size:
         return None
+    oblique = (seg[:, 2] != seg[:, 0]) & (seg[:, 3] != seg[:, 1])
+    if not oblique.any():
+        return None
     L = mesh.length_m
     xc, yc = mesh.centres_m()
     cen = np.stack([xc, yc], 1)
     x0, x1, y0, y1 = mesh.bounds_m()
-    loc = Locator(mesh)
+    # only faces near an oblique edge: within two of the largest cells of its bounding box
     f = candidates
+    mid = 0.5 * (cen[faces.a[f]] + cen[faces.b[f]])
+    margin = 2.0 * max(float((x1 - x0).max()), float((y1 - y0).max()))
+    ob = seg[oblique]
+    near = np.zeros(f.size, bool)
+    for sx, sy, ex, ey in ob:
+        near |= ((mid[:, 0] > min(sx, ex) - margin) & (mid[:, 0] < max(sx, ex) + margin)
+                 & (mid[:, 1] > min(sy, ey) - margin) & (mid[:, 1] < max(sy, ey) + margin))
+    f = f[near]
+    if not f.size:
+        return None
+    loc = Locator(mesh)
     ax, a, b = faces.axis[f], faces.a[f], faces.b[f]
     nbr = {}
     for name, c in (("a", a), ("b", b)):
@@ -176,7 +190,6 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     lo, hi = pts.min(1), pts.max(1)
     pad = 1e-9 * (hi - lo)
     hits = _segment_hits(seg, lo + pad, hi - pad)
-    oblique = (seg[:, 2] != seg[:, 0]) & (seg[:, 3] != seg[:, 1])
     e = np.argmax(hits, 0)
     ok &= (hits.sum(0) == 1) & oblique[e]
     q1, q2 = seg[e, :2], seg[e, 2:]
