@@ -35,9 +35,17 @@ the extrapolated FH. Target: <= 3 s (CML Air on this machine: ~30 s at its adapt
 ``--compare`` (issue 12 part 5): per design, nodes, time and error to the converged FH for
 the uniform family, the graded one (``graded``, the preset's adaptive grid) and the local
 adaptive mesh (``solver.grid: local``, the accurate default; ``--local`` specs ``n,levels,ratio,criterion``:
-finest level equivalent to n x n nodes). The converged FH is the uniform family's
-Richardson extrapolation from ``--ref-grids`` (default 385 513 641; empty: the graded
-family's from ``--grids`` as before): on the femto the graded family is not in its
+finest level equivalent to n x n nodes, optionally ``,scheme[,cut_faces]``). The converged
+FH is the Richardson extrapolation of the local mesh refined everywhere, flown with fromm and
+the jump cut faces, from ``--ref-local`` (default 257 385 513: on the femto 10.5106 / 10.5028
+/ 10.5006 nm, order 2.6, 10.4986 nm), where that family is monotone; otherwise the tensor
+uniform family's from ``--ref-grids`` (default 385 513 641; empty: the graded family's from
+``--grids`` as before; on the femto 10.5476 nm, its first-order cut cells extrapolated, README).
+Measured 2026-12-25 (``--grids 129 193 --tfc3-grids 129 193 --island-grids 129 193 --repeat 1``,
+337 s): femto 10.4986 nm, local 257 / 1 tvd +0.29 % in 1.03 s, fromm + jump -0.10 % in 0.99 s;
+tfc3's local family is not monotone (7.074 / 7.094 / 7.080 nm), so its reference stays the
+tensor family's 7.0851 nm (local 513 / 2 -0.19 %); pico_island 98.1265 nm (order 1.43; the
+tensor family's 98.018, order 1.58, from below), local 257 / 3 +0.29 % in 0.68 s: on the femto the graded family is not in its
 asymptotic range at 129-193 (its pitch 119 urad against the uniform family's 124.2, its
 pitch moment at a fixed attitude moving toward the uniform family's, README). Nodes are
 the unknowns of the final system (cells and edge ghosts for the local mesh).
@@ -158,7 +166,8 @@ def study(name, case, grids, repeat, options):
     return rows
 
 
-LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "513,2,0.02,pressure+geometry"],
+LOCAL_SPECS = {"femto_multidepth": ["257,1,0.02,pressure", "257,1,0.02,pressure,fromm,jump",
+                                    "513,2,0.02,pressure+geometry"],
                "tfc3 (CML)": ["257,1,0.02,pressure+geometry", "513,2,0.02,pressure+geometry"],
                "pico_island": ["257,3,0.05,pressure", "513,4,0.05,pressure"]}
 """Default local-mesh settings of ``--compare`` per design."""
@@ -308,9 +317,10 @@ def main():
                     help="Reynolds face flux of the grid study, of --compare's local rows and of --scatter")
     ap.add_argument("--cut-faces", default="strip", choices=list(CUT_FACES),
                     help="flux on the faces oblique rail edges cut, for --compare's local rows and --scatter")
-    ap.add_argument("--ref-local", type=int, nargs="*", default=[],
+    ap.add_argument("--ref-local", type=int, nargs="*", default=[257, 385, 513],
                     help="--compare's converged FH from the local mesh refined everywhere (fromm, jump) on "
-                         "these finest-level n (e.g. 257 385 513), in place of --ref-grids' tensor family")
+                         "these finest-level n, in place of --ref-grids' tensor family where that family is "
+                         "monotone (none: the tensor family's)")
     ap.add_argument("--family", default="adaptive", choices=list(FAMILIES))
     ap.add_argument("--profile", action="store_true", help="cProfile the femto on the finest grid")
     ap.add_argument("--compare", action="store_true",
