@@ -98,6 +98,34 @@ def test_cut_face_attitude_derivatives_are_the_central_differences():
     np.testing.assert_allclose(c.dtheta[1][:, st.cut.face], d[0], rtol=1e-12)
 
 
+def test_a_face_without_a_positive_conductance_keeps_its_strip_flux(monkeypatch):
+    """The guard: where the local solution gives c1 <= 0 (or a non-finite value) at an
+    attitude, that face keeps the strip integrals' F and G and gets no cross conductance."""
+    from hdd_sim_ros.core.airbearing.reynolds import local_assembly
+    case = load_slider(FEMTO)
+    st, _vel = _setup(case, 48)
+    strip, _ = _setup(case, 48, "strip")
+    good = face_coefficients(st, *THETA)
+    real = local_assembly.cut_face_coefficients
+
+    def spoiled(*args, **kwargs):
+        (c1, c2, F), d = real(*args, **kwargs)
+        c1 = c1.copy()
+        c1[:5] = -1.0
+        c1[5] = np.nan
+        return (c1, c2, F), d
+    monkeypatch.setattr(local_assembly, "cut_face_coefficients", spoiled)
+    c = face_coefficients(st, *THETA, derivatives=True)
+    f = st.cut.face
+    ref = face_coefficients(strip, *THETA)
+    np.testing.assert_array_equal(c.G[f[:6]], ref.G[f[:6]])
+    np.testing.assert_array_equal(c.F[f[:6]], ref.F[f[:6]])
+    pos, neg = st.cross_faces
+    assert np.all(c.G[pos[:6]] <= local_assembly.NO_CONDUCTANCE) and np.all(c.G[neg[:6]] <= local_assembly.NO_CONDUCTANCE)
+    np.testing.assert_array_equal(c.G[f[6:]], good.G[f[6:]])
+    assert np.all(np.isfinite(c.dtheta[1]))
+
+
 def test_strip_setting_changes_nothing():
     """``cut_faces: strip`` (the default) is the strip integrals' setup: no cut data, no
     extra faces."""

@@ -573,20 +573,24 @@ class LocalSetup:
         mesh = self.mesh
         (c1, c2, Fc), d = cut_face_coefficients(cut, mesh.length_m, mesh.width_m, self.h_ref_m, self.lambda_scale,
                                                 theta, derivatives=dtheta is not None)
-        f = cut.face
+        # a face whose local solution has no positive conductance at this attitude (never
+        # seen on the femto; a guard against an ill-posed stencil) keeps its strip flux
+        ok = np.isfinite(c1) & (c1 > 0) & np.isfinite(c2) & np.isfinite(Fc)
+        c2 = np.where(ok, c2, 0.0)
+        f = cut.face[ok]
         F, G, kd = F.copy(), G.copy(), kd.copy()
-        F[f], G[f] = Fc, c1
+        F[f], G[f] = Fc[ok], c1[ok]
         G[pos] = np.maximum(c2, NO_CONDUCTANCE)
         G[neg] = np.maximum(-c2, NO_CONDUCTANCE)
-        kd[pos] = kd[neg] = kd[f]
+        kd[pos] = kd[neg] = kd[cut.face]
         if dtheta is None:
             return F, G, kd, None
         dF, dG, dkd = (x.copy() for x in dtheta)
         dc1, dc2, dFc = d
-        dF[:, f], dG[:, f] = dFc, dc1
+        dF[:, f], dG[:, f] = dFc[:, ok], dc1[:, ok]
         dG[:, pos] = np.where(c2 > 0, dc2, 0.0)
         dG[:, neg] = np.where(c2 < 0, -dc2, 0.0)
-        dkd[:, pos] = dkd[:, neg] = dkd[:, f]
+        dkd[:, pos] = dkd[:, neg] = dkd[:, cut.face]
         return F, G, kd, (dF, dG, dkd)
 
     def face_integrals(self, fh_m, pitch_rad, roll_rad, derivatives=False):
