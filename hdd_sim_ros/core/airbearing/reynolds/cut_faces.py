@@ -183,7 +183,8 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     for n in nbr.values():
         ok &= n >= 0
     pts = np.stack([cen[a], cen[b]] + [cen[np.maximum(nbr[k], 0)] for k in ("aN", "aS", "bN", "bS")], 1)
-    # the two differences must span the plane (neighbours of another level sit off the axes)
+    # the stencil's two differences (P_b - P_a and the tangential one) must span the plane
+    # (neighbours of another level sit off the axes)
     d1, d2 = pts[:, 1] - pts[:, 0], 0.5 * (pts[:, 2] + pts[:, 4] - pts[:, 3] - pts[:, 5])
     cross = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
     ok &= cross > 0.5 * np.linalg.norm(d1, axis=1) * np.linalg.norm(d2, axis=1)
@@ -196,7 +197,7 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     inside = lambda p: np.all((p > lo + pad) & (p < hi - pad), axis=1)   # noqa: E731
     ok &= ~inside(q1) & ~inside(q2)
     k = np.flatnonzero(ok)
-    f, ax, a, b, q1, q2, lo, hi = f[k], ax[k], a[k], b[k], q1[k], q2[k], lo[k], hi[k]
+    f, ax, a, b, q1, q2, lo, hi, d1, d2 = f[k], ax[k], a[k], b[k], q1[k], q2[k], lo[k], hi[k], d1[k], d2[k]
     nbr = {name: n[k] for name, n in nbr.items()}
     tang = (q2 - q1) / np.linalg.norm(q2 - q1, axis=1)[:, None]
     nu = np.stack([tang[:, 1], -tang[:, 0]], 1)
@@ -216,15 +217,13 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     k = np.flatnonzero(ok)
     if not k.size:
         return None
-    f, ax, a, b, q1, nu, lo, hi = f[k], ax[k], a[k], b[k], q1[k], nu[k], lo[k], hi[k]
+    f, ax, a, b, q1, nu, lo, hi, d1, d2 = f[k], ax[k], a[k], b[k], q1[k], nu[k], lo[k], hi[k], d1[k], d2[k]
     nbr = {name: n[k] for name, n in nbr.items()}
 
     def beyond(p):   # distance beyond the edge (m), 0 on a's side
         return np.maximum(0.0, np.einsum("ij,ij->i", p - q1, nu))
 
     at = {name: cen[n] for name, n in nbr.items()}
-    d1 = (cen[b] - cen[a]) / L
-    d2 = 0.5 * (at["aN"] + at["bN"] - at["aS"] - at["bS"]) / L
     dr1 = beyond(cen[b]) / L
     dr2 = 0.5 * (beyond(at["aN"]) + beyond(at["bN"]) - beyond(at["aS"]) - beyond(at["bS"])) / L
     es = np.stack([(ax == 0).astype(float), (ax == 1).astype(float)], 1)
@@ -247,7 +246,7 @@ def find_cut_faces(geometry, mesh, faces, candidates, velocity) -> CutFaces | No
     mid = 0.5 * (fa + fb)
     U, V = velocity(mid[:, 0], mid[:, 1])
     U, V = np.broadcast_to(U, mid[:, 0].shape), np.broadcast_to(V, mid[:, 0].shape)
-    return CutFaces(f, a, b, nbr, nu, q1, es, d1, d2, dr1, dr2, (1.0 - frac2) * length, frac2 * length, p1, p2,
+    return CutFaces(f, a, b, nbr, nu, q1, es, d1 / L, d2 / L, dr1, dr2, (1.0 - frac2) * length, frac2 * length, p1, p2,
                     recess(p1), recess(p2), f1, f2, recess(f1), recess(f2),
                     np.where(ax == 0, U, V).astype(float), (U * nu[:, 0] + V * nu[:, 1]).astype(float))
 

@@ -74,8 +74,6 @@ class ExtendedFaces:
     tiles : (nf,) the faces whose node-to-node segments (times their extent across) tile the
         slider once per direction: all but the convection half of a flux-matched sub-face
         and the coarse side of an interpolated one (the shear integral's, :meth:`LocalSetup.poiseuille_force`)
-    cross : None, or (nf,) the cross-conductance faces of the cut faces
-        (:func:`with_cross_faces`), which are no face of the mesh
     T : (n_ext, n_u) values from the unknowns; owner : (n_ext,) unknown whose row takes
         each extended row (-1: dropped); boundary : (n_ext,) ghost nodes (P = 1)
     """
@@ -98,7 +96,6 @@ class ExtendedFaces:
     part: np.ndarray
     s_face: np.ndarray
     tiles: np.ndarray
-    cross: np.ndarray = None
 
 
 P_FLOOR = 1e-6
@@ -257,8 +254,7 @@ def with_cross_faces(ef: ExtendedFaces, cut: CutFaces):
         cat([ef.s_b, ef.s_b[f]]), cat([ef.t0, ef.t0[f]]), cat([ef.t1, ef.t1[f]]), cat([ef.aa, lo]), cat([ef.bb, hi]),
         cat([ef.s_aa, ef.s_a[f]]), cat([ef.s_bb, ef.s_b[f]]), T.tocsr(), cat([ef.owner, cut.b, cut.a, cut.a, cut.b]),
         cat([ef.boundary, np.zeros(4 * m, bool)]), cat([ef.part, np.full(2 * m, PART_DIFFUSION)]),
-        cat([ef.s_face, ef.s_face[f]]), cat([ef.tiles, np.zeros(2 * m, bool)]),
-        cat([np.zeros(ef.a.size, bool) if ef.cross is None else ef.cross, np.ones(2 * m, bool)]))
+        cat([ef.s_face, ef.s_face[f]]), cat([ef.tiles, np.zeros(2 * m, bool)]))
     nf = ef.a.size
     return faces, nf + np.arange(m), nf + m + np.arange(m)
 
@@ -713,8 +709,8 @@ class LocalSetup:
         for node, sign in ((ef.a, 1.0), (ef.b, -1.0)):   # the face is on a's high side
             c = cell_of[node]
             ok = (c >= 0) & (ef.part != PART_CONVECTION)    # each sub-face once
-            if ef.cross is not None:
-                ok &= ~ef.cross
+            if self.cross_faces is not None:   # no face of the mesh
+                ok[np.concatenate(self.cross_faces)] = False
             for axis in (0, 1):
                 m = ok & (ef.axis == axis)
                 np.add.at(out[axis], c[m], sign * pf[m] * length[m])
