@@ -181,8 +181,8 @@ def test_femto_fixed_attitude_loads_lose_the_cut_cells_error():
 @pytest.mark.slow
 def test_femto_flights_with_the_jump_faces_scatter_less_and_land_on_the_limit():
     """The femto flown on the local mesh (257-equivalent, 1 level, pressure criterion, ratio
-    0.02) with fromm, n moved by -16 / 0 / +16: with the jump faces FH 10.4885 / 10.4903 /
-    10.4593 nm (spread 0.3 %, within 0.4 % of the converged 10.4985 nm,
+    0.02) with fromm, n moved by -16 / 0 / +16: with the jump faces FH 10.4869 / 10.4886 /
+    10.4582 nm (spread 0.3 %, within 0.4 % of the converged 10.4985 nm,
     test_local_mesh.FEMTO_CONVERGED_FH_M), with the strips 10.8 nm (+2.9 %, spread ~1.7 %
     over n and the ratio, README)."""
     from hdd_sim_ros.core.airbearing.steady.fly import fly_case

@@ -35,7 +35,7 @@ ratio 0.02: 64 base cells and 2 / 3 / 4 levels 10.395 / 10.435 / 10.460 nm; 128 
 and 1 / 2 levels 10.529 / 10.522 nm, tvd; the converged value 10.4985 nm, README). On faces
 an oblique rail edge cuts, ``cut_faces="jump"`` (:mod:`..reynolds.cut_faces`) replaces the
 strips' first-order flux on the refined meshes: with ``scheme="fromm"`` the femto's 257 / 1
-is then -0.08 % and within -0.1 .. -0.4 % for n = 225 .. 289. Not supported here:
+is then -0.09 % and within -0.1 .. -0.4 % for n = 225 .. 289. Not supported here:
 bit-patterned disks, 1-D sliders and the time-dependent film (those keep the tensor grid).
 """
 from __future__ import annotations
